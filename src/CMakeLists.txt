@@ -1,0 +1,8 @@
+add_subdirectory(common)
+add_subdirectory(mesh)
+add_subdirectory(geodesic)
+add_subdirectory(reeb)
+add_subdirectory(match)
+add_subdirectory(db)
+add_subdirectory(render)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+topomatch_layer(common DEPS fmt::fmt)

@@ -1,0 +1,121 @@
+#pragma once
+// The Multiresolutional Reeb Graph (paper section 2.2 and 4.2) as plain data.
+// Built by reeb/build.h, stored by reeb/mrg_io.h, matched by match/match.h.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/strong_id.h"
+
+namespace topomatch {
+
+struct RNodeTag;
+/// Index of an R-node in Mrg::nodes.
+using NodeId = StrongId<RNodeTag>;
+
+/// The attribute m-bar = (a(m), l(m)) of section 5.4; coarser attributes are
+/// sums of their children's (equation 2).
+struct Attribute {
+  double a = 0;  ///< area ratio, divided by rnum
+  double l = 0;  ///< mu_n-length ratio, divided by rnum
+
+  Attribute& operator+=(const Attribute& o) {
+    a += o.a;
+    l += o.l;
+    return *this;
+  }
+  friend Attribute operator+(Attribute x, const Attribute& y) { return x += y; }
+  friend bool operator==(const Attribute&, const Attribute&) = default;
+};
+
+/// One R-node: a T-set (connected set of triangles) inside one mu_n-range.
+struct RNode {
+  std::uint32_t level = 0;  ///< 0 is the coarsest level, rnum - 1 the finest
+  std::uint32_t range = 0;  ///< mu_n-range [range / 2^level, (range + 1) / 2^level)
+  Attribute attr;
+  double area = 0;          ///< absolute area of the T-set
+  double mu_min = 0;        ///< min of mu_n over the T-set
+  double mu_max = 0;        ///< max of mu_n over the T-set
+  NodeId parent;            ///< invalid at level 0
+};
+
+/// An R-edge between two R-nodes. For same-level edges `lower` is in range r
+/// and `upper` in range r + 1 of that level. For cross-level edges `lower`
+/// and `upper` are on either side of a range boundary of the coarser level,
+/// one node at level L and the other at level L - 1.
+struct REdge {
+  NodeId lower;
+  NodeId upper;
+  friend bool operator==(const REdge&, const REdge&) = default;
+};
+
+/// Parameters an MRG was built with; two MRGs are comparable only if equal.
+struct MrgParams {
+  std::uint32_t rnum = 7;
+  double base_radius_factor = 0.005;  ///< r = sqrt(factor * area(S))
+  bool resample = true;
+  double resample_factor = 0.0;       ///< p = factor * r; recorded by the pipeline
+  bool shortcut_edges = true;
+  friend bool operator==(const MrgParams&, const MrgParams&) = default;
+};
+
+/// Facts about the mesh an MRG came from, for `topomatch info` and the database.
+struct MeshStats {
+  std::uint64_t vertices = 0;            ///< after cleaning
+  std::uint64_t triangles = 0;           ///< after cleaning
+  std::uint64_t vertices_resampled = 0;  ///< after resampling
+  std::uint64_t dropped_triangles = 0;   ///< zero-area or repeated-index triangles removed
+  std::uint64_t welded_vertices = 0;     ///< coincident vertices merged away
+  std::uint64_t shortcut_edges = 0;
+  std::uint64_t base_vertices = 0;
+  std::uint64_t components = 0;          ///< connected components of the cleaned mesh
+  double area = 0;
+  friend bool operator==(const MeshStats&, const MeshStats&) = default;
+};
+
+/// A Multiresolutional Reeb Graph.
+///
+/// Invariants (checked by validate_mrg):
+/// - nodes are ordered by (level, range); level L holds nodes
+///   [level_offsets[L], level_offsets[L + 1]); level_offsets.size() == rnum + 1;
+/// - every node of level L > 0 has a parent at level L - 1 whose range is
+///   range / 2; children[child_offsets[i] .. child_offsets[i + 1]) are the
+///   children of node i, in increasing id order;
+/// - edges are same-level R-edges, sorted, without duplicates;
+///   cross_edges the R-edges between adjacent levels (section 4.2, last paragraph);
+/// - each level's a and l sum to 1 / rnum.
+struct Mrg {
+  MrgParams params;
+  MeshStats stats;
+  std::vector<RNode> nodes;
+  std::vector<std::uint32_t> level_offsets;
+  std::vector<std::uint32_t> child_offsets;
+  std::vector<NodeId> children;
+  std::vector<REdge> edges;
+  std::vector<REdge> cross_edges;
+
+  /// Optional part data, needed to draw parts and correspondences, not to
+  /// match. Either both empty or: vertex_mu_n has one entry per vertex of the
+  /// (cleaned, resampled) mesh the MRG was built from, and
+  /// part_triangles[part_offsets[k] .. part_offsets[k + 1]) are the triangles
+  /// of that mesh that have a piece in the k-th finest-level node
+  /// (node id level_offsets[rnum - 1] + k). part_offsets.size() == finest count + 1.
+  std::vector<double> vertex_mu_n;
+  std::vector<std::uint32_t> part_offsets;
+  std::vector<std::uint32_t> part_triangles;
+
+  std::uint32_t rnum() const { return params.rnum; }
+  std::size_t node_count() const { return nodes.size(); }
+  const RNode& node(NodeId id) const { return nodes[id.index()]; }
+  std::uint32_t level_begin(std::uint32_t level) const { return level_offsets[level]; }
+  std::uint32_t level_end(std::uint32_t level) const { return level_offsets[level + 1]; }
+  bool has_parts() const { return !part_offsets.empty(); }
+};
+
+/// Checks every invariant listed on Mrg; throws InputError naming `what`
+/// (a file name or "MRG") and the first violation found.
+void validate_mrg(const Mrg& mrg, const std::string& what = "MRG");
+
+}  // namespace topomatch

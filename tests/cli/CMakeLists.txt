@@ -1,0 +1,5 @@
+topomatch_layer_tests(cli DEPS topomatch_mesh)
+if(TARGET test_cli)
+  add_dependencies(test_cli topomatch)
+  target_compile_definitions(test_cli PRIVATE TOPOMATCH_EXE="$<TARGET_FILE:topomatch>")
+endif()

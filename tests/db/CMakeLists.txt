@@ -1,0 +1,1 @@
+topomatch_layer_tests(db DEPS topomatch_db)

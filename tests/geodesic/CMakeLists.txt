@@ -1,0 +1,1 @@
+topomatch_layer_tests(geodesic DEPS topomatch_geodesic)

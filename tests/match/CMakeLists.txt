@@ -1,0 +1,1 @@
+topomatch_layer_tests(match DEPS topomatch_match)

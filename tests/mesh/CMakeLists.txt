@@ -1,0 +1,1 @@
+topomatch_layer_tests(mesh DEPS topomatch_mesh)

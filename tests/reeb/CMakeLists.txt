@@ -1,0 +1,1 @@
+topomatch_layer_tests(reeb DEPS topomatch_reeb)

@@ -1,0 +1,1 @@
+topomatch_layer_tests(render DEPS topomatch_render)
