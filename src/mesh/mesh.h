@@ -21,6 +21,15 @@ struct TriMesh {
   std::size_t triangle_count() const { return triangles.size(); }
 };
 
+/// An undirected graph edge between vertices u and v with a length, used for
+/// short-cut edges (paper section 4.1, Figure 6) and by the geodesic layer.
+struct WeightedEdge {
+  std::uint32_t u = 0;
+  std::uint32_t v = 0;
+  double length = 0;
+  friend bool operator==(const WeightedEdge&, const WeightedEdge&) = default;
+};
+
 /// Area of triangle t. Precondition: t < mesh.triangle_count().
 double triangle_area(const TriMesh& mesh, std::size_t t);
 
