@@ -1,2 +1,3 @@
 topomatch_layer(mesh DEPS topomatch_common)
 target_link_libraries(topomatch_mesh PRIVATE assimp::assimp ZLIB::ZLIB)
+target_link_libraries(topomatch_mesh PRIVATE meshoptimizer::meshoptimizer)

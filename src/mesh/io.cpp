@@ -1,0 +1,357 @@
+// load_mesh / save_mesh: format dispatch, gzip, assimp for the other formats, writers.
+
+#include "mesh/io.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <system_error>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <zlib.h>
+
+#include "mesh/io_detail.h"
+
+namespace topomatch {
+
+namespace detail {
+
+// ---------------------------------------------------------------- gzip
+
+namespace {
+// Uncompressed size limit: a few bytes must not be able to claim all memory.
+constexpr std::size_t kMaxInflatedBytes = std::size_t{2} << 30;
+}  // namespace
+
+bool has_gzip_magic(std::span<const std::byte> bytes) {
+  return bytes.size() >= 3 && bytes[0] == std::byte{0x1f} && bytes[1] == std::byte{0x8b} && bytes[2] == std::byte{8};
+}
+
+std::vector<std::byte> gunzip(std::span<const std::byte> bytes, std::string_view name) {
+  if (bytes.empty()) throw_input_error(name, "empty file");
+  if (!has_gzip_magic(bytes)) throw_input_error(name, "not gzip data (bad magic bytes)");
+  z_stream zs{};
+  if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw_input_error(name, "zlib initialisation failed");
+  struct Guard {
+    z_stream* z;
+    ~Guard() { inflateEnd(z); }
+  } guard{&zs};
+  std::vector<std::byte> out(std::min<std::size_t>(std::max<std::size_t>(bytes.size() * 4, 1 << 16), kMaxInflatedBytes));
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(bytes.data()));
+  std::size_t in_left = bytes.size();
+  std::size_t produced = 0;
+  for (;;) {
+    if (produced == out.size()) {
+      if (out.size() >= kMaxInflatedBytes)
+        throw_input_error(name, fmt::format("decompresses to more than {} bytes", kMaxInflatedBytes));
+      out.resize(std::min(out.size() * 2, kMaxInflatedBytes));
+    }
+    const auto in_chunk = static_cast<uInt>(std::min<std::size_t>(in_left, std::numeric_limits<uInt>::max()));
+    const auto out_chunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, std::numeric_limits<uInt>::max()));
+    zs.avail_in = in_chunk;
+    zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+    zs.avail_out = out_chunk;
+    const int rc = inflate(&zs, Z_NO_FLUSH);
+    in_left -= in_chunk - zs.avail_in;
+    produced += out_chunk - zs.avail_out;
+    if (rc == Z_STREAM_END) {
+      // Concatenated members form one stream (gzip -c a b); zero padding is tolerated.
+      std::span<const std::byte> rest = bytes.subspan(bytes.size() - in_left);
+      if (has_gzip_magic(rest)) {
+        if (inflateReset(&zs) != Z_OK) throw_input_error(name, "corrupt gzip data");
+        continue;
+      }
+      for (std::byte b : rest)
+        if (b != std::byte{0}) throw_input_error(name, "corrupt gzip data (trailing garbage after the stream)");
+      break;
+    }
+    if (rc == Z_OK) continue;
+    if (rc == Z_BUF_ERROR && in_left == 0)
+      throw_input_error(name, "truncated gzip data (unexpected end of stream)");
+    if (rc == Z_BUF_ERROR) continue;
+    throw_input_error(name, fmt::format("corrupt gzip data ({})", zs.msg ? zs.msg : "inflate failed"));
+  }
+  out.resize(produced);
+  return out;
+}
+
+std::vector<std::byte> gzip(std::span<const std::byte> bytes, std::string_view name) {
+  if (bytes.size() > std::numeric_limits<uInt>::max()) throw_input_error(name, "cannot gzip more than 4 GiB");
+  z_stream zs{};
+  if (deflateInit2(&zs, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw_input_error(name, "zlib initialisation failed");
+  std::vector<std::byte> out(deflateBound(&zs, static_cast<uLong>(bytes.size())) + 64);
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(bytes.data()));
+  zs.avail_in = static_cast<uInt>(bytes.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  const int rc = deflate(&zs, Z_FINISH);
+  const std::size_t written = out.size() - zs.avail_out;
+  deflateEnd(&zs);
+  if (rc != Z_STREAM_END) throw_input_error(name, "gzip compression failed");
+  out.resize(written);
+  return out;
+}
+
+// ---------------------------------------------------------------- assimp
+
+bool assimp_supports(std::string_view extension) {
+  static const Assimp::Importer importer;
+  return importer.IsExtensionSupported(fmt::format(".{}", extension));
+}
+
+namespace {
+
+void append_mesh(const aiScene& scene, unsigned index, const aiMatrix4x4& transform, TriMesh& mesh,
+                 std::string_view name) {
+  if (index >= scene.mNumMeshes || !scene.mMeshes[index]) throw_input_error(name, "scene refers to a missing mesh");
+  const aiMesh& in = *scene.mMeshes[index];
+  const std::size_t base = mesh.positions.size();
+  if (base + in.mNumVertices > std::numeric_limits<std::uint32_t>::max())
+    throw_input_error(name, "too many vertices for 32-bit indices");
+  for (unsigned v = 0; v < in.mNumVertices; ++v) {
+    const aiVector3D p = transform * in.mVertices[v];
+    mesh.positions.push_back({static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
+  }
+  for (unsigned f = 0; f < in.mNumFaces; ++f) {
+    const aiFace& face = in.mFaces[f];
+    if (face.mNumIndices != 3) continue;  // points and lines: no surface
+    Triangle t{};
+    for (int k = 0; k < 3; ++k) {
+      if (face.mIndices[k] >= in.mNumVertices)
+        throw_input_error(name, fmt::format("mesh {}: face {} vertex index {} out of range ({} vertices)", index, f,
+                                            face.mIndices[k], in.mNumVertices));
+      t[k] = static_cast<std::uint32_t>(base + face.mIndices[k]);
+    }
+    mesh.triangles.push_back(t);
+  }
+}
+
+// Depth-first over the node tree; a mesh instanced by several nodes is added once per node.
+void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, TriMesh& mesh,
+                 std::string_view name, int depth) {
+  if (depth > 1000) throw_input_error(name, "scene graph is too deep");
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) append_mesh(scene, node.mMeshes[m], transform, mesh, name);
+  for (unsigned c = 0; c < node.mNumChildren; ++c)
+    if (node.mChildren[c]) append_node(scene, *node.mChildren[c], transform, mesh, name, depth + 1);
+}
+
+std::string first_line(std::string s) {
+  if (auto eol = s.find_first_of("\r\n"); eol != std::string::npos) s.resize(eol);
+  return s.empty() ? std::string("unknown assimp error") : s;
+}
+
+}  // namespace
+
+TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
+  Assimp::Importer importer;
+  // Triangulate only: no welding, no degenerate removal, no validation that
+  // silently drops data; clean_mesh does the cleaning, with counts.
+  const std::string hint(extension);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_Triangulate, hint.c_str());
+  } catch (const std::exception& e) {
+    throw_input_error(name, fmt::format("assimp failed: {}", first_line(e.what())));
+  }
+  if (!scene) throw_input_error(name, fmt::format("cannot read as .{}: {}", extension, first_line(importer.GetErrorString())));
+  TriMesh mesh;
+  if (scene->mRootNode) {
+    append_node(*scene, *scene->mRootNode, aiMatrix4x4(), mesh, name, 0);
+  } else {
+    // A scene without nodes: every mesh once, untransformed.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) append_mesh(*scene, m, aiMatrix4x4(), mesh, name);
+  }
+  return mesh;
+}
+
+}  // namespace detail
+
+// ---------------------------------------------------------------- load
+
+namespace {
+
+using detail::throw_input_error;
+
+// "bunny.PLY.gz" -> {"ply", true}; "" when there is no extension.
+struct NameParts {
+  std::string extension;
+  bool gz = false;
+};
+
+NameParts split_name(std::string_view name) {
+  std::string lower = detail::to_lower(name);
+  const std::size_t slash = lower.find_last_of("/\\");
+  std::string file = slash == std::string::npos ? lower : lower.substr(slash + 1);
+  NameParts parts;
+  if (file.size() > 3 && file.ends_with(".gz")) {
+    parts.gz = true;
+    file.resize(file.size() - 3);
+  }
+  const std::size_t dot = file.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) parts.extension = file.substr(dot + 1);
+  return parts;
+}
+
+bool is_own_format(std::string_view ext) { return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl"; }
+
+}  // namespace
+
+bool is_mesh_extension_supported(std::string_view extension) {
+  if (!extension.empty() && extension[0] == '.') extension.remove_prefix(1);
+  const std::string ext = detail::to_lower(extension);
+  if (ext.empty()) return false;
+  return is_own_format(ext) || detail::assimp_supports(ext);
+}
+
+TriMesh load_mesh_from_memory(std::span<const std::byte> bytes, std::string_view name) {
+  const NameParts parts = split_name(name);
+  if (parts.extension.empty()) throw_input_error(name, "no file extension to tell the format");
+  if (!is_mesh_extension_supported(parts.extension))
+    throw_input_error(name, fmt::format("unknown mesh file extension '.{}'", parts.extension));
+  if (bytes.empty()) throw_input_error(name, "empty file (0 bytes)");
+  std::vector<std::byte> inflated;
+  if (parts.gz || detail::has_gzip_magic(bytes)) {
+    inflated = detail::gunzip(bytes, name);
+    if (inflated.empty()) throw_input_error(name, "empty file after decompression");
+    bytes = inflated;
+  }
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  TriMesh mesh;
+  const std::string& ext = parts.extension;
+  if (ext == "off") mesh = detail::parse_off(text, name);
+  else if (ext == "obj") mesh = detail::parse_obj(text, name);
+  else if (ext == "ply") mesh = detail::parse_ply(bytes, name);
+  else if (ext == "stl") mesh = detail::parse_stl(bytes, name);
+  else mesh = detail::parse_with_assimp(bytes, ext, name);
+  detail::validate_mesh(mesh, name);
+  return mesh;
+}
+
+TriMesh load_mesh(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string name = path.string();
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw_input_error(name, "no such file");
+  if (fs::is_directory(status)) throw_input_error(name, "is a directory, not a mesh file");
+  if (!fs::is_regular_file(status)) throw_input_error(name, "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input_error(name, "cannot open for reading");
+  std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw_input_error(name, "read error");
+  return load_mesh_from_memory(std::as_bytes(std::span<const char>(raw)), name);
+}
+
+// ---------------------------------------------------------------- save
+
+namespace {
+
+void put_u32(std::string& out, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+}
+void put_f32(std::string& out, float f) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  put_u32(out, bits);
+}
+void put_f64(std::string& out, double d) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &d, 8);
+  for (int k = 0; k < 8; ++k) out.push_back(static_cast<char>((bits >> (8 * k)) & 0xff));
+}
+
+// fmt's default double formatting is the shortest text that reads back exactly.
+std::string write_off(const TriMesh& m) {
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "OFF\n{} {} 0\n", m.vertex_count(), m.triangle_count());
+  for (const Vec3& p : m.positions) fmt::format_to(std::back_inserter(b), "{} {} {}\n", p[0], p[1], p[2]);
+  for (const Triangle& t : m.triangles) fmt::format_to(std::back_inserter(b), "3 {} {} {}\n", t[0], t[1], t[2]);
+  return fmt::to_string(b);
+}
+
+std::string write_obj(const TriMesh& m) {
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "# topomatch\n");
+  for (const Vec3& p : m.positions) fmt::format_to(std::back_inserter(b), "v {} {} {}\n", p[0], p[1], p[2]);
+  for (const Triangle& t : m.triangles)
+    fmt::format_to(std::back_inserter(b), "f {} {} {}\n", std::uint64_t{t[0]} + 1, std::uint64_t{t[1]} + 1,
+                   std::uint64_t{t[2]} + 1);
+  return fmt::to_string(b);
+}
+
+std::string write_ply(const TriMesh& m) {
+  std::string out = fmt::format(
+      "ply\nformat binary_little_endian 1.0\ncomment topomatch\nelement vertex {}\nproperty double x\n"
+      "property double y\nproperty double z\nelement face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+      m.vertex_count(), m.triangle_count());
+  out.reserve(out.size() + 24 * m.vertex_count() + 13 * m.triangle_count());
+  for (const Vec3& p : m.positions)
+    for (double c : p) put_f64(out, c);
+  for (const Triangle& t : m.triangles) {
+    out.push_back(3);
+    for (std::uint32_t i : t) put_u32(out, i);
+  }
+  return out;
+}
+
+std::string write_stl(const TriMesh& m) {
+  std::string out(80, '\0');
+  std::memcpy(out.data(), "topomatch binary STL", 20);
+  put_u32(out, static_cast<std::uint32_t>(m.triangle_count()));
+  out.reserve(out.size() + 50 * m.triangle_count());
+  for (const Triangle& t : m.triangles) {
+    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    Vec3 n = cross(b - a, c - a);
+    const double len = norm(n);
+    n = len > 0 ? n * (1.0 / len) : Vec3{0, 0, 0};
+    for (double x : n) put_f32(out, static_cast<float>(x));
+    for (const Vec3* p : {&a, &b, &c})
+      for (double x : *p) put_f32(out, static_cast<float>(x));
+    out.push_back('\0');
+    out.push_back('\0');
+  }
+  return out;
+}
+
+}  // namespace
+
+void save_mesh(const std::filesystem::path& path, const TriMesh& mesh) {
+  const std::string name = path.string();
+  const NameParts parts = split_name(name);
+  for (const Triangle& t : mesh.triangles)
+    for (std::uint32_t i : t)
+      if (i >= mesh.vertex_count())
+        throw_input_error(name, fmt::format("cannot write: vertex index {} out of range ({} vertices)", i,
+                                            mesh.vertex_count()));
+  if (mesh.triangle_count() > std::numeric_limits<std::uint32_t>::max())
+    throw_input_error(name, "too many triangles to write");
+  std::string data;
+  if (parts.extension == "off") data = write_off(mesh);
+  else if (parts.extension == "obj") data = write_obj(mesh);
+  else if (parts.extension == "ply") data = write_ply(mesh);
+  else if (parts.extension == "stl") data = write_stl(mesh);
+  else
+    throw_input_error(name, fmt::format("cannot write meshes with extension '.{}' (off, obj, ply, stl, optionally .gz)",
+                                        parts.extension));
+  std::vector<std::byte> packed;
+  std::span<const std::byte> bytes = std::as_bytes(std::span<const char>(data));
+  if (parts.gz) {
+    packed = detail::gzip(bytes, name);
+    bytes = packed;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw_input_error(name, fmt::format("cannot open for writing ({})", std::strerror(errno)));
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw_input_error(name, "write failed");
+}
+
+}  // namespace topomatch

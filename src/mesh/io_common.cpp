@@ -1,0 +1,264 @@
+// Shared reader helpers: errors, text tokens, number parsing, triangulation.
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "mesh/io_detail.h"
+
+namespace topomatch::detail {
+
+void throw_input_error(std::string_view name, std::string_view reason) {
+  throw InputError(fmt::format("{}: {}", name, reason));
+}
+
+bool looks_binary(std::string_view text) {
+  return std::any_of(text.begin(), text.end(), [](char ch) {
+    auto c = static_cast<unsigned char>(ch);
+    return c < 0x20 && c != '\t' && c != '\n' && c != '\v' && c != '\f' && c != '\r';
+  });
+}
+
+std::string to_lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return out;
+}
+
+// ---------------------------------------------------------------- numbers
+
+namespace {
+std::string_view strip_plus(std::string_view t) {
+  // from_chars rejects a leading '+', which real files do write.
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
+  return t;
+}
+}  // namespace
+
+bool parse_double(std::string_view token, double& value) {
+  std::string_view t = strip_plus(token);
+  if (t.empty()) return false;
+  auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+  if (ptr != t.data() + t.size()) return false;
+  if (ec == std::errc::result_out_of_range) {
+    // Overflow must become +-Inf (reported as non-finite), underflow 0:
+    // strtod does exactly that on a NUL-terminated copy.
+    if (t.size() > 400) return false;
+    std::string copy(t);
+    value = std::strtod(copy.c_str(), nullptr);
+    return true;
+  }
+  return ec == std::errc();
+}
+
+bool parse_int(std::string_view token, std::int64_t& value) {
+  std::string_view t = strip_plus(token);
+  if (t.empty()) return false;
+  auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+  return ec == std::errc() && ptr == t.data() + t.size();
+}
+
+bool parse_uint(std::string_view token, std::uint64_t& value) {
+  std::string_view t = strip_plus(token);
+  if (t.empty() || t[0] == '-') return false;
+  auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+  return ec == std::errc() && ptr == t.data() + t.size();
+}
+
+// ---------------------------------------------------------------- TextReader
+
+TextReader::TextReader(std::string_view text, std::string_view name, char comment)
+    : p_(text.data()), end_(text.data() + text.size()), name_(name), comment_(comment) {}
+
+void TextReader::fail(std::string_view reason) const {
+  throw_input_error(name_, fmt::format("line {}: {}", line_, reason));
+}
+
+void TextReader::skip_blank(bool cross_lines) {
+  while (p_ != end_) {
+    char c = *p_;
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+      ++p_;
+    } else if (c == '\n' && cross_lines) {
+      ++p_;
+      ++line_;
+    } else if (comment_ != '\0' && c == comment_) {
+      while (p_ != end_ && *p_ != '\n') ++p_;
+    } else {
+      return;
+    }
+  }
+}
+
+bool TextReader::at_end() {
+  skip_blank(true);
+  return p_ == end_;
+}
+
+namespace {
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+}  // namespace
+
+std::string_view TextReader::token(std::string_view what) {
+  skip_blank(true);
+  if (p_ == end_) fail(fmt::format("unexpected end of file: expected {} (truncated file?)", what));
+  const char* start = p_;
+  while (p_ != end_ && !is_space(*p_) && !(comment_ != '\0' && *p_ == comment_)) ++p_;
+  return {start, static_cast<std::size_t>(p_ - start)};
+}
+
+std::string_view TextReader::token_on_line() {
+  skip_blank(false);
+  if (p_ == end_ || *p_ == '\n') return {};
+  const char* start = p_;
+  while (p_ != end_ && !is_space(*p_) && !(comment_ != '\0' && *p_ == comment_)) ++p_;
+  return {start, static_cast<std::size_t>(p_ - start)};
+}
+
+void TextReader::skip_line() {
+  while (p_ != end_ && *p_ != '\n') ++p_;
+  if (p_ != end_) {
+    ++p_;
+    ++line_;
+  }
+}
+
+namespace {
+std::string shown(std::string_view token) {
+  // Keep messages on one line and short whatever the token holds.
+  std::string s(token.substr(0, 24));
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  if (token.size() > 24) s += "...";
+  return s;
+}
+}  // namespace
+
+double TextReader::read_double(std::string_view what) {
+  std::string_view t = token(what);
+  double v = 0;
+  if (!parse_double(t, v)) fail(fmt::format("invalid {} '{}'", what, shown(t)));
+  return v;
+}
+
+std::uint64_t TextReader::read_uint(std::string_view what) {
+  std::string_view t = token(what);
+  std::uint64_t v = 0;
+  if (!parse_uint(t, v)) fail(fmt::format("invalid {} '{}'", what, shown(t)));
+  return v;
+}
+
+std::int64_t TextReader::read_int(std::string_view what) {
+  std::string_view t = token(what);
+  std::int64_t v = 0;
+  if (!parse_int(t, v)) fail(fmt::format("invalid {} '{}'", what, shown(t)));
+  return v;
+}
+
+// ---------------------------------------------------------------- triangulation
+
+namespace {
+
+void fan(std::span<const std::uint32_t> polygon, std::vector<Triangle>& out) {
+  for (std::size_t i = 1; i + 1 < polygon.size(); ++i) out.push_back({polygon[0], polygon[i], polygon[i + 1]});
+}
+
+using P2 = std::array<double, 2>;
+double orient(const P2& a, const P2& b, const P2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+constexpr std::size_t kMaxEarClipCorners = 256;  // O(n^3) worst case; beyond this, a fan
+
+}  // namespace
+
+void triangulate_polygon(const std::vector<Vec3>& positions, std::span<const std::uint32_t> polygon,
+                         std::vector<Triangle>& out) {
+  const std::size_t n = polygon.size();
+  if (n < 3) return;
+  if (n == 3) {
+    out.push_back({polygon[0], polygon[1], polygon[2]});
+    return;
+  }
+  // Newell normal: its largest component picks the projection plane, its sign the winding.
+  Vec3 normal{0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = positions[polygon[i]];
+    const Vec3& b = positions[polygon[(i + 1) % n]];
+    normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(normal[k]) > std::abs(normal[axis])) axis = k;
+  if (n > kMaxEarClipCorners || !std::isfinite(normal[axis]) || normal[axis] == 0) {
+    fan(polygon, out);
+    return;
+  }
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const double sign = normal[axis] > 0 ? 1.0 : -1.0;
+  std::vector<P2> q(n);
+  for (std::size_t i = 0; i < n; ++i) q[i] = {positions[polygon[i]][u], positions[polygon[i]][v]};
+
+  std::vector<std::size_t> ring(n);
+  for (std::size_t i = 0; i < n; ++i) ring[i] = i;
+  std::size_t start = 0;
+  while (ring.size() > 3) {
+    const std::size_t m = ring.size();
+    bool clipped = false;
+    for (std::size_t k = 0; k < m && !clipped; ++k) {
+      const std::size_t j = (start + k) % m;
+      const std::size_t a = ring[(j + m - 1) % m], b = ring[j], c = ring[(j + 1) % m];
+      if (sign * orient(q[a], q[b], q[c]) <= 0) continue;  // reflex or flat corner
+      bool empty = true;
+      for (std::size_t r : ring) {
+        if (r == a || r == b || r == c || q[r] == q[a] || q[r] == q[b] || q[r] == q[c]) continue;
+        if (sign * orient(q[a], q[b], q[r]) >= 0 && sign * orient(q[b], q[c], q[r]) >= 0 &&
+            sign * orient(q[c], q[a], q[r]) >= 0) {
+          empty = false;
+          break;
+        }
+      }
+      if (!empty) continue;
+      out.push_back({polygon[a], polygon[b], polygon[c]});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(j));
+      start = j % ring.size();
+      clipped = true;
+    }
+    if (!clipped) {  // no ear: self-intersecting or numerically flat remainder
+      std::vector<std::uint32_t> rest;
+      for (std::size_t r : ring) rest.push_back(polygon[r]);
+      fan(rest, out);
+      return;
+    }
+  }
+  out.push_back({polygon[ring[0]], polygon[ring[1]], polygon[ring[2]]});
+}
+
+void triangulate_soup(const std::vector<Vec3>& positions, const PolygonSoup& soup, std::vector<Triangle>& out) {
+  for (std::size_t f = 0; f < soup.face_count(); ++f) {
+    std::span<const std::uint32_t> face(soup.indices.data() + soup.offsets[f], soup.offsets[f + 1] - soup.offsets[f]);
+    triangulate_polygon(positions, face, out);
+  }
+}
+
+void validate_mesh(const TriMesh& mesh, std::string_view name) {
+  if (mesh.positions.size() > std::numeric_limits<std::uint32_t>::max())
+    throw_input_error(name, fmt::format("{} vertices exceed the 32-bit index range", mesh.positions.size()));
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+    for (double c : mesh.positions[i])
+      if (!std::isfinite(c)) throw_input_error(name, fmt::format("vertex {} has a NaN or Inf coordinate", i));
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t i : mesh.triangles[t])
+      if (i >= mesh.positions.size())
+        throw_input_error(name, fmt::format("triangle {}: vertex index {} out of range ({} vertices)", t, i,
+                                            mesh.positions.size()));
+  if (mesh.triangles.empty()) throw_input_error(name, "mesh has no triangles");
+}
+
+}  // namespace topomatch::detail
