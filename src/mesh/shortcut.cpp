@@ -1,0 +1,181 @@
+#include "mesh/shortcut.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <tuple>
+#include <utility>
+
+#include "common/error.h"
+
+namespace topomatch {
+
+namespace {
+
+struct P2 {
+  double x = 0, y = 0;
+};
+P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
+P2 operator+(P2 a, P2 b) { return {a.x + b.x, a.y + b.y}; }
+P2 operator*(P2 a, double s) { return {a.x * s, a.y * s}; }
+double cross2(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
+double dot2(P2 a, P2 b) { return a.x * b.x + a.y * b.y; }
+double norm2(P2 a) { return std::sqrt(dot2(a, a)); }
+
+using Tri2 = std::array<P2, 3>;
+
+// Whether segment a-b lies in the union of the closed triangles, each grown by eps.
+bool segment_in_union(P2 a, P2 b, const std::vector<Tri2>& tris, double eps) {
+  const P2 d = b - a;
+  const double len = norm2(d);
+  if (len == 0) return false;
+  std::vector<std::pair<double, double>> cover;
+  for (Tri2 t : tris) {
+    if (cross2(t[1] - t[0], t[2] - t[0]) < 0) std::swap(t[1], t[2]);
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 3 && lo <= hi; ++k) {
+      P2 e = t[(k + 1) % 3] - t[k];
+      double el = norm2(e);
+      // Signed distance to the edge line, positive inside, linear along the segment.
+      double d0 = cross2(e, a - t[k]) / el, d1 = cross2(e, b - t[k]) / el;
+      double slope = d1 - d0;
+      if (std::abs(slope) <= 1e-300) {
+        if (d0 < -eps) hi = -1;
+      } else if (slope > 0) {
+        lo = std::max(lo, (-eps - d0) / slope);
+      } else {
+        hi = std::min(hi, (-eps - d0) / slope);
+      }
+    }
+    if (lo <= hi) cover.emplace_back(lo, hi);
+  }
+  std::sort(cover.begin(), cover.end());
+  const double tol = eps / len;
+  double reach = 0;
+  for (auto [lo, hi] : cover) {
+    if (lo > reach + tol) return false;
+    reach = std::max(reach, hi);
+  }
+  return reach >= 1 - tol;
+}
+
+// Whether point c lies within eps of the open segment a-b, away from its ends.
+bool passes_through(P2 a, P2 b, P2 c, double eps) {
+  P2 d = b - a;
+  double len = norm2(d);
+  double t = dot2(c - a, d) / (len * len);
+  if (t * len <= eps || (1 - t) * len <= eps) return false;
+  return std::abs(cross2(d, c - a)) / len <= eps;
+}
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
+}  // namespace
+
+std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
+  const std::size_t n = mesh.vertex_count();
+  const std::size_t nt = mesh.triangle_count();
+  std::vector<bool> usable(nt, false);
+  std::vector<std::tuple<std::uint64_t, std::uint32_t>> pairs;  // (edge key, triangle)
+  pairs.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Triangle& tri = mesh.triangles[t];
+    for (std::uint32_t v : tri)
+      if (v >= n) throw InputError("shortcut_edges: triangle index out of range");
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) continue;
+    usable[t] = true;
+    for (int k = 0; k < 3; ++k) pairs.emplace_back(edge_key(tri[k], tri[(k + 1) % 3]), static_cast<std::uint32_t>(t));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<std::uint64_t> edges;  // sorted distinct mesh edges
+  for (const auto& [key, t] : pairs)
+    if (edges.empty() || edges.back() != key) edges.push_back(key);
+  auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
+    return std::binary_search(edges.begin(), edges.end(), edge_key(a, b));
+  };
+  // The other triangle across edge (a, b) if exactly two triangles hold it.
+  auto neighbour = [&](std::uint32_t a, std::uint32_t b, std::uint32_t self) -> std::int64_t {
+    std::uint64_t key = edge_key(a, b);
+    auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_tuple(key, std::uint32_t{0}));
+    if (it == pairs.end() || std::get<0>(*it) != key) return -1;
+    auto next = it + 1;
+    if (next == pairs.end() || std::get<0>(*next) != key) return -1;
+    if (next + 1 != pairs.end() && std::get<0>(*(next + 1)) == key) return -1;
+    std::uint32_t t0 = std::get<1>(*it), t1 = std::get<1>(*next);
+    return t0 == self ? t1 : t0;
+  };
+
+  std::vector<WeightedEdge> out;
+  for (std::size_t tc = 0; tc < nt; ++tc) {
+    if (!usable[tc]) continue;
+    const Triangle& u = mesh.triangles[tc];
+    const Vec3 &p0 = mesh.positions[u[0]], &p1 = mesh.positions[u[1]], &p2 = mesh.positions[u[2]];
+    const double longest = std::max({distance(p0, p1), distance(p1, p2), distance(p2, p0)});
+    const Vec3 normal = cross(p1 - p0, p2 - p0);
+    if (!(norm(normal) > 1e-12 * longest * longest)) continue;  // zero-area t_c has no plane
+    const Vec3 ex = (p1 - p0) * (1.0 / distance(p0, p1));
+    const Vec3 ey = cross(normal * (1.0 / norm(normal)), ex);
+    auto flat = [&](const Vec3& p) { return P2{dot(p - p0, ex), dot(p - p0, ey)}; };
+    const std::array<P2, 3> u2{flat(p0), flat(p1), flat(p2)};
+    const Tri2 centre{u2[0], u2[1], u2[2]};
+    const double eps = 1e-9 * longest;
+
+    struct Unfolded {
+      bool valid = false;
+      std::uint32_t vertex = 0;
+      P2 at;
+    };
+    std::array<Unfolded, 3> v{};  // v[k] lies across edge (u[k], u[k+1])
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = u[k], b = u[(k + 1) % 3];
+      std::int64_t nb = neighbour(a, b, static_cast<std::uint32_t>(tc));
+      if (nb < 0) continue;
+      const Triangle& other = mesh.triangles[static_cast<std::size_t>(nb)];
+      std::uint32_t w = other[0] != a && other[0] != b ? other[0] : other[1] != a && other[1] != b ? other[1] : other[2];
+      if (w == u[(k + 2) % 3]) continue;  // a duplicate of t_c
+      const Vec3 &pa = mesh.positions[a], &pb = mesh.positions[b], &pw = mesh.positions[w];
+      const double edge_len = distance(pa, pb);
+      const Vec3 e = (pb - pa) * (1.0 / edge_len);
+      const double along = dot(pw - pa, e);
+      const double height = norm(pw - pa - e * along);
+      if (!(height > 1e-12 * std::max(edge_len, distance(pa, pw)))) continue;  // zero-area neighbour
+      // Rotate about the shared edge onto the side away from t_c's third corner.
+      P2 a2 = u2[k], b2 = u2[(k + 1) % 3], e2 = (b2 - a2) * (1.0 / norm2(b2 - a2));
+      P2 perp{-e2.y, e2.x};
+      if (dot2(perp, u2[(k + 2) % 3] - a2) > 0) perp = perp * -1.0;
+      v[k] = {true, w, a2 + e2 * along + perp * height};
+    }
+
+    auto consider = [&](std::uint32_t a, P2 pa, std::uint32_t b, P2 pb, const std::vector<Tri2>& region) {
+      if (a == b || is_edge(a, b)) return;
+      for (P2 corner : u2)
+        if (passes_through(pa, pb, corner, eps)) return;
+      if (!segment_in_union(pa, pb, region, eps)) return;
+      out.push_back({std::min(a, b), std::max(a, b), norm2(pb - pa)});
+    };
+    for (int i = 0; i < 3; ++i) {
+      if (!v[i].valid) continue;
+      const Tri2 ti{u2[i], u2[(i + 1) % 3], v[i].at};
+      consider(v[i].vertex, v[i].at, u[(i + 2) % 3], u2[(i + 2) % 3], {centre, ti});
+      for (int j = i + 1; j < 3; ++j) {
+        if (!v[j].valid) continue;
+        const Tri2 tj{u2[j], u2[(j + 1) % 3], v[j].at};
+        consider(v[i].vertex, v[i].at, v[j].vertex, v[j].at, {centre, ti, tj});
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
+    return std::tie(x.u, x.v, x.length) < std::tie(y.u, y.v, y.length);
+  });
+  out.erase(std::unique(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
+              return x.u == y.u && x.v == y.v;
+            }),
+            out.end());
+  return out;
+}
+
+}  // namespace topomatch
