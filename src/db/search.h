@@ -1,0 +1,110 @@
+#pragma once
+// Exact top-k search over a collection of descriptors, with the cheap upper
+// bound on SIM that lets most comparisons be skipped (docs/retrieval.md), and
+// the all-pairs similarity matrix.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "db/d2.h"
+#include "db/matrix.h"
+#include "match/match.h"
+#include "match/prepared.h"
+#include "reeb/mrg.h"
+
+namespace topomatch {
+
+enum class Descriptor { mrg, d2 };
+/// "mrg" or "d2".
+const char* descriptor_name(Descriptor d);
+/// Parses "mrg" or "d2"; throws InputError otherwise.
+Descriptor parse_descriptor(const std::string& text);
+
+/// Sums of a(m) and l(m) over the R-nodes of one (level, range), for every
+/// (level, range) that holds a node, in increasing (level, range) order.
+struct RangeSum {
+  std::uint32_t level = 0;
+  std::uint32_t range = 0;
+  double a = 0;
+  double l = 0;
+};
+using RangeSums = std::vector<RangeSum>;
+
+/// The range sums of an MRG; O(nodes).
+RangeSums range_sums(const PreparedMrg& mrg);
+
+/// Upper bound on SIM(R, S) (section 5): matched R-nodes share level and
+/// range and every node is matched at most once (a 5.5 set is a disjoint
+/// union), so the sims of the pairs of one (level, range) sum to at most
+/// w min(sum a_R, sum a_S) + (1 - w) min(sum l_R, sum l_S). The bound is the
+/// sum of that over all (level, range); O(ranges of R + ranges of S).
+double similarity_upper_bound(const RangeSums& r, const RangeSums& s, double w);
+
+/// One searchable model.
+struct Entry {
+  std::string name;
+  std::string path;
+  std::optional<PreparedMrg> mrg;  ///< present if the MRG descriptor was built
+  RangeSums sums;                  ///< range_sums(*mrg) when mrg is present
+  D2Histogram d2;                  ///< empty if the D2 descriptor was not built
+};
+
+/// A query: the descriptor in use must be present.
+struct Query {
+  std::optional<PreparedMrg> mrg;
+  RangeSums sums;
+  D2Histogram d2;
+};
+
+struct SearchOptions {
+  std::size_t k = 10;
+  /// Skip comparisons that the upper bound shows cannot enter the top k
+  /// (MRG only; D2 comparisons are cheap and always exhaustive).
+  bool prune = true;
+  /// Candidates compared per parallel round while pruning. Fixed, not tied to
+  /// the thread count, so that `comparisons` does not depend on it either.
+  std::size_t batch = 16;
+  MatchOptions match;
+};
+
+struct SearchHit {
+  std::size_t entry = 0;  ///< index into the entries searched
+  double similarity = 0;
+};
+
+struct SearchResult {
+  /// min(k, entries) hits ordered by (similarity desc, name asc, entry asc):
+  /// exactly the first k of the exhaustive ranking.
+  std::vector<SearchHit> hits;
+  std::size_t comparisons = 0;  ///< similarities computed
+  std::size_t saved = 0;        ///< entries - comparisons
+};
+
+/// The generic exact top-k: `similarity(i)` must be thread-safe. With
+/// `upper_bounds` (one per entry, each >= similarity(i)) candidates are
+/// compared in decreasing bound order, `batch` at a time, until the next bound
+/// is below the k-th similarity found (by more than 1e-9, the rounding
+/// allowance); without, every entry is compared. Ties are ordered by name,
+/// then entry index.
+SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
+                   const std::function<double(std::size_t)>& similarity, std::size_t k, std::size_t batch);
+
+/// Top-k of `query` among `entries` by the chosen descriptor. Throws
+/// InputError if the query or an entry lacks that descriptor (naming the
+/// entry), or if MRGs have different rnum.
+SearchResult search(const Query& query, std::span<const Entry> entries, Descriptor descriptor,
+                    const SearchOptions& options = {});
+
+/// All pairs (each unordered pair computed once, in parallel; SIM and the D2
+/// similarity are symmetric), diagonal included. `progress(done, total)` is
+/// called with rows finished, serialised. Same throws as search.
+SimilarityMatrix similarity_matrix(std::span<const Entry> entries, Descriptor descriptor,
+                                   const MatchOptions& options = {},
+                                   const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace topomatch
