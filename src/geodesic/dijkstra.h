@@ -1,0 +1,85 @@
+#pragma once
+// Dijkstra's algorithm for approximate geodesic distance (paper section 4.1,
+// "Dijkstra's Algorithm for Geodesic Distance"), on a GeodesicGraph.
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "geodesic/graph.h"
+
+namespace topomatch {
+
+/// Distance of a vertex no search has reached.
+inline constexpr std::uint64_t kUnreached = std::numeric_limits<std::uint64_t>::max();
+/// A radius limit that limits nothing.
+inline constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
+
+/// Reusable shortest-path search over one graph: the buffers (V distances,
+/// V queue flags, the bucket queue) are allocated once and only the vertices
+/// a search reached are reset before the next one, so many searches on one
+/// graph cost O(reached) each, not O(V).
+///
+/// The queue is an exact Dial bucket queue: bucket k holds labels in
+/// [k * w, (k + 1) * w) with w a power of two about half the median edge
+/// length, kept in a circular array that spans the longest edge. A vertex
+/// whose label improves after it was expanded is queued and expanded again,
+/// so the distances equal those of exact Dijkstra (paths sum in integers,
+/// there is no rounding). Distances are in GeodesicGraph units.
+///
+/// Not thread-safe; use one instance per thread. The graph must outlive it.
+class Dijkstra {
+public:
+  explicit Dijkstra(const GeodesicGraph& graph);
+
+  /// Single-source search (Steps 1-5). Afterwards distance(v) is the graph
+  /// distance from `source`, or kUnreached if v is in another component or
+  /// the distance is >= `limit` (labels >= limit are never inserted: the
+  /// paper's threshold r). Precondition: source < vertex_count().
+  void run(std::uint32_t source, std::uint64_t limit = kNoLimit);
+
+  /// Forgets every label (O(reached)).
+  void clear();
+
+  /// Multi-source search with owners, for choosing base vertices: seeds
+  /// `source` with label (0, owner). Precondition: no search is in progress
+  /// (the queue is empty, as after clear(), run() or propagate()).
+  void add_source(std::uint32_t source, std::uint32_t owner);
+
+  /// Runs the queue dry, labels ordered by (distance, owner): each vertex ends
+  /// with the smallest distance to any seeded source and, among sources at
+  /// that distance, the smallest owner. Labels >= `limit` are not inserted.
+  void propagate(std::uint64_t limit = kNoLimit);
+
+  std::uint64_t distance(std::uint32_t v) const { return dist_[v]; }
+  /// Owner of v's label; meaningful only for reached vertices after propagate().
+  std::uint32_t owner(std::uint32_t v) const { return owner_[v]; }
+  /// Every vertex with a finite label, in order of first reach.
+  std::span<const std::uint32_t> reached() const { return reached_; }
+  /// log2 of the bucket width, in graph units.
+  int bucket_shift() const { return shift_; }
+
+private:
+  template <bool kOwners>
+  void drain(std::uint64_t limit);
+
+  const GeodesicGraph& graph_;
+  int shift_ = 0;
+  std::uint64_t mask_ = 0;
+  std::uint64_t current_ = 0;  // absolute index of the bucket being drained
+  std::size_t pending_ = 0;    // entries in all buckets, stale ones included
+  std::vector<std::uint64_t> dist_;
+  std::vector<std::uint32_t> owner_;     // allocated by the first add_source
+  std::vector<std::uint8_t> queued_;     // 1 iff a live entry sits in bucket (dist >> shift)
+  std::vector<std::uint32_t> reached_;
+  std::vector<std::vector<std::uint32_t>> buckets_;
+};
+
+/// Plain binary-heap Dijkstra (the paper's VLIST as std::priority_queue),
+/// allocating on every call: the reference the bucket queue is tested and
+/// benchmarked against. Same semantics as Dijkstra::run; returns V distances.
+std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source,
+                                         std::uint64_t limit = kNoLimit);
+
+}  // namespace topomatch

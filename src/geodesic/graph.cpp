@@ -1,0 +1,148 @@
+#include "geodesic/graph.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+
+namespace topomatch {
+namespace {
+
+struct KeyedEdge {
+  std::uint64_t key;  // (min vertex << 32) | max vertex
+  double length;
+};
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t{a} << 32) | b;
+}
+
+// Chooses the unit so that the median edge is 2^kUnitBits steps, and grows it
+// if the longest edge would not fit 31 bits (paths then still sum in 64 bits).
+double choose_unit(std::vector<double> lengths) {
+  if (lengths.empty()) return 1.0;
+  auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  const double median = *mid;
+  const double longest = *std::max_element(lengths.begin(), lengths.end());
+  double unit = median / double(1u << kUnitBits);
+  const double max_steps = double(1u << 31);
+  if (!(unit > 0) || longest / unit > max_steps) unit = longest / max_steps;
+  if (!(unit > 0) || !std::isfinite(unit)) unit = 1.0;  // every edge has length 0
+  return unit;
+}
+
+}  // namespace
+
+std::uint64_t GeodesicGraph::to_units(double length) const {
+  const double steps = std::nearbyint(length / unit);
+  if (!(steps >= 0)) return 0;
+  if (steps >= 1.8e19) return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(steps);
+}
+
+GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const WeightedEdge> extra_edges) {
+  const std::size_t n = mesh.vertex_count();
+  if (n > std::numeric_limits<std::uint32_t>::max() - 1)
+    throw InputError(fmt::format("mesh: {} vertices exceed the 32-bit index range", n));
+
+  std::vector<KeyedEdge> edges;
+  edges.reserve(3 * mesh.triangle_count() + extra_edges.size());
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a >= n || b >= n)
+        throw InputError(fmt::format("mesh: triangle vertex index {} out of range ({} vertices)", std::max(a, b), n));
+      if (a == b) continue;
+      const double length = distance(mesh.positions[a], mesh.positions[b]);
+      if (!std::isfinite(length)) throw InputError(fmt::format("mesh: vertex {} or {} has a non-finite coordinate", a, b));
+      edges.push_back({edge_key(a, b), length});
+    }
+  for (const WeightedEdge& e : extra_edges) {
+    if (e.u >= n || e.v >= n)
+      throw InputError(fmt::format("short-cut edge ({}, {}): vertex index out of range (mesh has {} vertices)", e.u,
+                                   e.v, n));
+    if (!(e.length >= 0) || !std::isfinite(e.length))
+      throw InputError(fmt::format("short-cut edge ({}, {}): length {} is negative or not finite", e.u, e.v, e.length));
+    if (e.u == e.v) continue;
+    edges.push_back({edge_key(e.u, e.v), e.length});
+  }
+  // Sort by key then length, keep the first (shortest) of each key.
+  std::sort(edges.begin(), edges.end(), [](const KeyedEdge& x, const KeyedEdge& y) {
+    return x.key != y.key ? x.key < y.key : x.length < y.length;
+  });
+  edges.erase(std::unique(edges.begin(), edges.end(),
+                          [](const KeyedEdge& x, const KeyedEdge& y) { return x.key == y.key; }),
+              edges.end());
+  if (edges.size() > (std::size_t{1} << 31))
+    throw InputError(fmt::format("mesh: {} edges exceed the supported 2^31", edges.size()));
+
+  GeodesicGraph g;
+  {
+    std::vector<double> lengths(edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i) lengths[i] = edges[i].length;
+    g.unit = choose_unit(std::move(lengths));
+  }
+
+  g.offsets.assign(n + 1, 0);
+  for (const KeyedEdge& e : edges) {
+    ++g.offsets[(e.key >> 32) + 1];
+    ++g.offsets[(e.key & 0xffffffffu) + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v) g.offsets[v + 1] += g.offsets[v];
+  g.targets.resize(2 * edges.size());
+  g.lengths.resize(2 * edges.size());
+  std::vector<std::uint32_t> fill(g.offsets.begin(), g.offsets.end() - 1);
+  std::vector<std::uint32_t> undirected(edges.size());
+  // Edges are sorted by (low, high): each vertex receives its lower neighbours
+  // (from earlier edges) before its higher ones, both ascending, so every
+  // adjacency list comes out sorted by target.
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const auto a = static_cast<std::uint32_t>(edges[i].key >> 32);
+    const auto b = static_cast<std::uint32_t>(edges[i].key & 0xffffffffu);
+    const auto len = static_cast<std::uint32_t>(std::min<std::uint64_t>(g.to_units(edges[i].length), 0xffffffffu));
+    undirected[i] = len;
+    g.targets[fill[a]] = b;
+    g.lengths[fill[a]++] = len;
+    g.targets[fill[b]] = a;
+    g.lengths[fill[b]++] = len;
+  }
+  if (!undirected.empty()) {
+    auto mid = undirected.begin() + static_cast<std::ptrdiff_t>(undirected.size() / 2);
+    std::nth_element(undirected.begin(), mid, undirected.end());
+    g.median_length = *mid;
+  }
+  return g;
+}
+
+Components connected_components(const GeodesicGraph& graph) {
+  const std::size_t n = graph.vertex_count();
+  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+  Components c;
+  c.component.assign(n, unset);
+  std::vector<std::uint32_t> stack;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (c.component[s] != unset) continue;
+    const std::uint32_t id = c.count++;
+    c.component[s] = id;
+    stack.push_back(static_cast<std::uint32_t>(s));
+    while (!stack.empty()) {
+      const std::uint32_t u = stack.back();
+      stack.pop_back();
+      for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+        const std::uint32_t v = graph.targets[e];
+        if (c.component[v] == unset) {
+          c.component[v] = id;
+          stack.push_back(v);
+        }
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace topomatch
