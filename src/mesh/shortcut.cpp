@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <tuple>
 #include <utility>
 
@@ -26,12 +27,14 @@ double norm2(P2 a) { return std::sqrt(dot2(a, a)); }
 using Tri2 = std::array<P2, 3>;
 
 // Whether segment a-b lies in the union of the closed triangles, each grown by eps.
-bool segment_in_union(P2 a, P2 b, const std::vector<Tri2>& tris, double eps) {
+bool segment_in_union(P2 a, P2 b, const Tri2* tris, std::size_t count, double eps) {
   const P2 d = b - a;
   const double len = norm2(d);
   if (len == 0) return false;
-  std::vector<std::pair<double, double>> cover;
-  for (Tri2 t : tris) {
+  std::array<std::pair<double, double>, 3> cover{};
+  std::size_t covers = 0;
+  for (std::size_t q = 0; q < count; ++q) {
+    Tri2 t = tris[q];
     if (cross2(t[1] - t[0], t[2] - t[0]) < 0) std::swap(t[1], t[2]);
     double lo = 0, hi = 1;
     for (int k = 0; k < 3 && lo <= hi; ++k) {
@@ -48,12 +51,13 @@ bool segment_in_union(P2 a, P2 b, const std::vector<Tri2>& tris, double eps) {
         hi = std::min(hi, (-eps - d0) / slope);
       }
     }
-    if (lo <= hi) cover.emplace_back(lo, hi);
+    if (lo <= hi) cover[covers++] = {lo, hi};
   }
-  std::sort(cover.begin(), cover.end());
+  std::sort(cover.begin(), cover.begin() + static_cast<std::ptrdiff_t>(covers));
   const double tol = eps / len;
   double reach = 0;
-  for (auto [lo, hi] : cover) {
+  for (std::size_t q = 0; q < covers; ++q) {
+    auto [lo, hi] = cover[q];
     if (lo > reach + tol) return false;
     reach = std::max(reach, hi);
   }
@@ -97,17 +101,22 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
   auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
     return std::binary_search(edges.begin(), edges.end(), edge_key(a, b));
   };
-  // The other triangle across edge (a, b) if exactly two triangles hold it.
-  auto neighbour = [&](std::uint32_t a, std::uint32_t b, std::uint32_t self) -> std::int64_t {
-    std::uint64_t key = edge_key(a, b);
-    auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_tuple(key, std::uint32_t{0}));
-    if (it == pairs.end() || std::get<0>(*it) != key) return -1;
-    auto next = it + 1;
-    if (next == pairs.end() || std::get<0>(*next) != key) return -1;
-    if (next + 1 != pairs.end() && std::get<0>(*(next + 1)) == key) return -1;
-    std::uint32_t t0 = std::get<1>(*it), t1 = std::get<1>(*next);
-    return t0 == self ? t1 : t0;
-  };
+  // across[3 t + k]: the other triangle on edge k of t if exactly two hold it, else -1.
+  std::vector<std::int64_t> across(3 * nt, -1);
+  for (std::size_t i = 0; i < pairs.size();) {
+    std::size_t j = i;
+    while (j < pairs.size() && std::get<0>(pairs[j]) == std::get<0>(pairs[i])) ++j;
+    if (j - i == 2) {
+      const std::uint64_t key = std::get<0>(pairs[i]);
+      const std::uint32_t t0 = std::get<1>(pairs[i]), t1 = std::get<1>(pairs[i + 1]);
+      for (auto [self, other] : {std::pair{t0, t1}, std::pair{t1, t0}})
+        for (int k = 0; k < 3; ++k) {
+          const Triangle& tri = mesh.triangles[self];
+          if (edge_key(tri[k], tri[(k + 1) % 3]) == key) across[3 * std::size_t{self} + k] = other;
+        }
+    }
+    i = j;
+  }
 
   std::vector<WeightedEdge> out;
   for (std::size_t tc = 0; tc < nt; ++tc) {
@@ -132,7 +141,7 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
     std::array<Unfolded, 3> v{};  // v[k] lies across edge (u[k], u[k+1])
     for (int k = 0; k < 3; ++k) {
       std::uint32_t a = u[k], b = u[(k + 1) % 3];
-      std::int64_t nb = neighbour(a, b, static_cast<std::uint32_t>(tc));
+      std::int64_t nb = across[3 * tc + k];
       if (nb < 0) continue;
       const Triangle& other = mesh.triangles[static_cast<std::size_t>(nb)];
       std::uint32_t w = other[0] != a && other[0] != b ? other[0] : other[1] != a && other[1] != b ? other[1] : other[2];
@@ -150,11 +159,11 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
       v[k] = {true, w, a2 + e2 * along + perp * height};
     }
 
-    auto consider = [&](std::uint32_t a, P2 pa, std::uint32_t b, P2 pb, const std::vector<Tri2>& region) {
+    auto consider = [&](std::uint32_t a, P2 pa, std::uint32_t b, P2 pb, std::initializer_list<Tri2> region) {
       if (a == b || is_edge(a, b)) return;
       for (P2 corner : u2)
         if (passes_through(pa, pb, corner, eps)) return;
-      if (!segment_in_union(pa, pb, region, eps)) return;
+      if (!segment_in_union(pa, pb, region.begin(), region.size(), eps)) return;
       out.push_back({std::min(a, b), std::max(a, b), norm2(pb - pa)});
     };
     for (int i = 0; i < 3; ++i) {

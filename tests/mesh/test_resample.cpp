@@ -9,7 +9,9 @@
 
 #include "common/error.h"
 #include "mesh/generate.h"
+#include "mesh/io.h"
 #include "mesh/resample.h"
+#include "testing/testing.h"
 
 namespace topomatch {
 namespace {
@@ -173,6 +175,22 @@ TEST(Resample, BadInput) {
   ResampleResult r = resample(degenerate, {0.5, 10'000});
   EXPECT_EQ(r.dropped_triangles, 1u);
   EXPECT_LE(longest_edge(r.mesh), 0.5);
+}
+
+// The recommended factor on real meshes (docs/preprocessing.md): the long,
+// skinny triangles of a CAD model are split; a dense scanned mesh barely grows.
+TEST(Resample, RecommendedFactorOnRealMeshes) {
+  TOPOMATCH_REQUIRE_SHARED_DATA(data);
+  TriMesh cad = load_mesh(data / "models" / "fandisk.obj.gz");
+  const double p = resample_threshold(cad);
+  ResampleResult r = resample(cad, {p, 1'000'000});
+  EXPECT_FALSE(r.budget_exhausted);
+  EXPECT_LE(r.longest_edge, p);
+  EXPECT_GT(r.mesh.vertex_count(), cad.vertex_count() * 5 / 4);
+  TriMesh scan = load_mesh(data / "watertight-train" / "109.off.gz");  // 10,301 vertices
+  ResampleResult s = resample(scan, {resample_threshold(scan), 1'000'000});
+  EXPECT_LE(s.longest_edge, resample_threshold(scan));
+  EXPECT_LT(s.mesh.vertex_count(), scan.vertex_count() * 21 / 20);
 }
 
 }  // namespace

@@ -177,7 +177,18 @@ TEST(Shortcut, CurvedMeshesNeverBeatTheChord) {
     expect_well_formed(m, sc);
     EXPECT_GT(sc.size(), m.triangle_count() / 2);
     EXPECT_LE(sc.size(), 6 * m.triangle_count());
-    for (const WeightedEdge& e : sc) EXPECT_GE(e.length, distance(m.positions[e.u], m.positions[e.v]) - 1e-12);
+    // Every pair has a common neighbour w (a corner of t_c), and the unfolded
+    // segment is never longer than the two-edge path through it.
+    std::vector<std::set<std::uint32_t>> adj(m.vertex_count());
+    for (auto [a, b] : mesh_edges(m)) adj[a].insert(b), adj[b].insert(a);
+    for (const WeightedEdge& e : sc) {
+      EXPECT_GE(e.length, distance(m.positions[e.u], m.positions[e.v]) - 1e-12);
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t w : adj[e.u])
+        if (adj[e.v].count(w))
+          best = std::min(best, distance(m.positions[e.u], m.positions[w]) + distance(m.positions[w], m.positions[e.v]));
+      EXPECT_LE(e.length, best + 1e-12);
+    }
   }
 }
 
