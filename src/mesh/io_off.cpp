@@ -56,7 +56,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
 
   const std::uint64_t coords = homogeneous ? 4 : 3;
   std::uint64_t need = 0;
-  if (nv > std::numeric_limits<std::uint32_t>::max() || !fits(nv, coords, need) || !fits(nf, 4, need) ||
+  if (nv > std::numeric_limits<std::uint32_t>::max() || !fits(nv, coords, need) || !fits(nf, 1, need) ||
       need > r.remaining() + 1)
     r.fail(fmt::format("header claims {} vertices and {} faces but only {} bytes follow (wrong counts or truncated)",
                        nv, nf, r.remaining()));
