@@ -1,0 +1,425 @@
+#include "match/match.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "common/error.h"
+
+namespace topomatch {
+
+namespace {
+
+// Node states: outside NLIST (parent not matched yet), in NLIST, in MPAIR,
+// removed from NLIST without a candidate.
+enum : std::uint8_t { k_outside = 0, k_in_nlist = 1, k_matched = 2, k_removed = 3 };
+constexpr std::uint32_t k_none = PreparedMrg::none;
+
+struct HeapEntry {
+  double key;  // sim(m, m)
+  double a;
+  std::uint32_t level, range, side, id;
+};
+
+// True when x is selected after y: sim(m, m) descending, then coarser level,
+// lower range, larger area, canonical side, lower id.
+bool selected_after(const HeapEntry& x, const HeapEntry& y) {
+  if (x.key != y.key) return x.key < y.key;
+  if (x.level != y.level) return x.level > y.level;
+  if (x.range != y.range) return x.range > y.range;
+  if (x.a != y.a) return x.a < y.a;
+  if (x.side != y.side) return x.side > y.side;
+  return x.id > y.id;
+}
+
+using AdjSums = std::array<Attribute, adj_slot_count>;
+
+}  // namespace
+
+struct MatchScratch::Impl {
+  struct Side {
+    std::vector<std::uint8_t> state;
+    std::vector<std::uint32_t> pair_of;
+    // MLIST as a singly linked list in `pool` (labels are appended in
+    // increasing order, so each list is sorted); count and hash pre-check.
+    std::vector<std::uint32_t> ml_head, ml_tail, ml_count;
+    std::vector<std::uint64_t> ml_hash;
+    std::vector<std::uint32_t> stamp;
+    std::uint32_t stamp_now = 0;
+
+    void reset(std::uint32_t n) {
+      state.assign(n, k_outside);
+      pair_of.assign(n, k_none);
+      ml_head.assign(n, k_none);
+      ml_tail.assign(n, k_none);
+      ml_count.assign(n, 0);
+      ml_hash.assign(n, 0);
+      stamp.assign(n, 0);
+      stamp_now = 0;
+    }
+    std::uint32_t next_stamp() {
+      if (++stamp_now == 0) {  // wrapped: start over
+        std::fill(stamp.begin(), stamp.end(), 0u);
+        stamp_now = 1;
+      }
+      return stamp_now;
+    }
+  };
+  Side side[2];
+  std::vector<std::uint32_t> pool_label, pool_next;
+  std::vector<HeapEntry> heap;
+  std::vector<std::uint32_t> queue;
+  // MPAIR: pair k holds side-0 nodes pair_nodes[pair_off[k] .. pair_mid[k])
+  // and side-1 nodes pair_nodes[pair_mid[k] .. pair_off[k + 1]).
+  std::vector<std::uint32_t> pair_nodes, pair_off, pair_mid;
+  std::vector<std::uint32_t> cand, cur_set, best_set, group;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> common;  // (common neighbour, candidate index)
+};
+
+struct MatchAccess {
+  static MatchScratch::Impl& get(MatchScratch& s) { return *s.impl_; }
+};
+
+MatchScratch::MatchScratch() : impl_(std::make_unique<Impl>()) {}
+MatchScratch::~MatchScratch() = default;
+MatchScratch::MatchScratch(MatchScratch&&) noexcept = default;
+MatchScratch& MatchScratch::operator=(MatchScratch&&) noexcept = default;
+
+namespace {
+
+void check_options(const MatchOptions& o) {
+  if (!(o.w >= 0 && o.w <= 1)) throw InputError(fmt::format("match: w = {} outside [0, 1]", o.w));
+  if (o.max_exhaustive_set < 2 || o.max_exhaustive_set > 16)
+    throw InputError(fmt::format("match: max_exhaustive_set = {} outside [2, 16]", o.max_exhaustive_set));
+}
+
+void check_comparable(const PreparedMrg& r, const PreparedMrg& s) {
+  if (r.rnum() != s.rnum())
+    throw InputError(fmt::format("match: MRGs built with different rnum ({} and {})", r.rnum(), s.rnum()));
+}
+
+// One run of the matching algorithm on (g0, g1) in canonical order.
+class Matcher {
+public:
+  Matcher(const PreparedMrg& g0, const PreparedMrg& g1, const MatchOptions& o, MatchScratch::Impl& sc,
+          MatchStats& stats)
+      : g_{&g0, &g1}, w_(o.w), sets_(o.boundary_sets), max_exh_(o.max_exhaustive_set), sc_(sc), st_(stats) {}
+
+  double run(std::vector<MatchedPair>* pairs) {
+    for (int t = 0; t < 2; ++t) sc_.side[t].reset(g_[t]->node_count());
+    sc_.pool_label.clear();
+    sc_.pool_next.clear();
+    sc_.heap.clear();
+    sc_.pair_nodes.clear();
+    sc_.pair_off.assign(1, 0);
+    sc_.pair_mid.clear();
+
+    // Step 1: the coarsest R-nodes of both MRGs.
+    for (std::uint32_t t = 0; t < 2; ++t)
+      for (std::uint32_t i = g_[t]->level_begin(0); i < g_[t]->level_end(0); ++i) enter(t, i);
+
+    double total = 0;
+    while (!sc_.heap.empty()) {
+      std::pop_heap(sc_.heap.begin(), sc_.heap.end(), selected_after);
+      const HeapEntry e = sc_.heap.back();
+      sc_.heap.pop_back();
+      if (sc_.side[e.side].state[e.id] != k_in_nlist) continue;  // lazy deletion
+      ++st_.selections;
+      const double sim = select(e.side, e.id, pairs);
+      if (sim >= 0) total += sim;
+    }
+    return std::min(total, 1.0);
+  }
+
+private:
+  double self_sim(const Attribute& x) const { return w_ * x.a + (1 - w_) * x.l; }
+  double loss(const Attribute& x, const Attribute& y) const {
+    return 0.5 * (self_sim(x) + self_sim(y)) - attribute_sim(x, y, w_);
+  }
+
+  void enter(std::uint32_t t, std::uint32_t i) {
+    const PreparedMrg& g = *g_[t];
+    sc_.side[t].state[i] = k_in_nlist;
+    sc_.heap.push_back({self_sim(g.attr(i)), g.attr(i).a, g.level(i), g.range(i), t, i});
+    std::push_heap(sc_.heap.begin(), sc_.heap.end(), selected_after);
+  }
+
+  bool mlist_equal(std::uint32_t s, std::uint32_t m, std::uint32_t o, std::uint32_t n) const {
+    const auto& x = sc_.side[s];
+    const auto& y = sc_.side[o];
+    if (x.ml_count[m] != y.ml_count[n] || x.ml_hash[m] != y.ml_hash[n]) return false;
+    for (std::uint32_t p = x.ml_head[m], q = y.ml_head[n]; p != k_none; p = sc_.pool_next[p], q = sc_.pool_next[q])
+      if (sc_.pool_label[p] != sc_.pool_label[q]) return false;
+    return true;
+  }
+
+  void append_label(std::uint32_t t, std::uint32_t i, std::uint32_t label) {
+    auto& sd = sc_.side[t];
+    if (sd.state[i] == k_matched || sd.state[i] == k_removed) return;  // never compared again
+    const auto slot = static_cast<std::uint32_t>(sc_.pool_label.size());
+    sc_.pool_label.push_back(label);
+    sc_.pool_next.push_back(k_none);
+    if (sd.ml_tail[i] == k_none)
+      sd.ml_head[i] = slot;
+    else
+      sc_.pool_next[sd.ml_tail[i]] = slot;
+    sd.ml_tail[i] = slot;
+    ++sd.ml_count[i];
+    sd.ml_hash[i] = (sd.ml_hash[i] ^ (label + 1ull)) * 0x100000001b3ull;
+    ++st_.label_appends;
+  }
+
+  // Section 5.2: the label goes from the matched nodes along same-level
+  // R-edges in the direction of monotonic increase and of monotonic decrease
+  // of the mu_n-range, through any node, to every node of that level reached.
+  void propagate(std::uint32_t t, const std::uint32_t* seeds, std::size_t count, std::uint32_t label) {
+    const PreparedMrg& g = *g_[t];
+    auto& sd = sc_.side[t];
+    const std::uint32_t now = sd.next_stamp();
+    for (std::size_t k = 0; k < count; ++k) sd.stamp[seeds[k]] = now;
+    for (int dir = 0; dir < 2; ++dir) {
+      sc_.queue.assign(seeds, seeds + count);
+      for (std::size_t head = 0; head < sc_.queue.size(); ++head) {
+        const std::uint32_t x = sc_.queue[head];
+        for (std::uint32_t y : dir == 0 ? g.up(x) : g.down(x)) {
+          if (sd.stamp[y] == now) continue;
+          sd.stamp[y] = now;
+          append_label(t, y, label);
+          sc_.queue.push_back(y);
+        }
+      }
+    }
+  }
+
+  // adj([s, t), x) of section 5.3 for a set of nodes of side t, limited to
+  // nodes in NLIST, over same-level and cross-level R-edges; a neighbour of
+  // several members counts once.
+  AdjSums adj_sums(std::uint32_t t, const std::uint32_t* nodes, std::size_t count) {
+    const PreparedMrg& g = *g_[t];
+    auto& sd = sc_.side[t];
+    AdjSums sums{};
+    const std::uint32_t now = count > 1 ? sd.next_stamp() : 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto nb = g.adj(nodes[k]);
+      const auto slots = g.adj_slots(nodes[k]);
+      for (std::size_t j = 0; j < nb.size(); ++j) {
+        const std::uint32_t y = nb[j];
+        if (sd.state[y] != k_in_nlist) continue;
+        if (count > 1) {
+          if (sd.stamp[y] == now) continue;
+          sd.stamp[y] = now;
+        }
+        sums[slots[j]] += g.attr(y);
+      }
+    }
+    return sums;
+  }
+
+  double mat(const Attribute& am, const AdjSums& adj_m, const Attribute& an, const AdjSums& adj_n) const {
+    double v = -loss(am, an);
+    for (std::size_t k = 0; k < adj_slot_count; ++k) v -= loss(adj_m[k], adj_n[k]);
+    return v;
+  }
+
+  // Is (value, members) a better choice than the best so far? Larger mat,
+  // then fewer members, then lexicographically smaller ids.
+  bool better(double v, const std::vector<std::uint32_t>& members) const {
+    if (best_set_size_ == 0) return true;
+    if (v != best_mat_) return v > best_mat_;
+    if (members.size() != sc_.best_set.size()) return members.size() < sc_.best_set.size();
+    return std::lexicographical_compare(members.begin(), members.end(), sc_.best_set.begin(), sc_.best_set.end());
+  }
+
+  void consider(double v, const std::vector<std::uint32_t>& members) {
+    if (!better(v, members)) return;
+    best_mat_ = v;
+    sc_.best_set.assign(members.begin(), members.end());
+    best_set_size_ = members.size();
+  }
+
+  void try_set(std::uint32_t o, const Attribute& am, const AdjSums& adj_m) {
+    std::sort(sc_.cur_set.begin(), sc_.cur_set.end());
+    const PreparedMrg& g = *g_[o];
+    Attribute sum;
+    for (std::uint32_t c : sc_.cur_set) sum += g.attr(c);
+    const AdjSums adj_set = adj_sums(o, sc_.cur_set.data(), sc_.cur_set.size());
+    ++st_.sets_tried;
+    consider(mat(am, adj_m, sum, adj_set), sc_.cur_set);
+  }
+
+  // Section 5.5: every set of >= 2 candidates adjacent (same-level R-edge) to
+  // one common R-node, bounded as documented on MatchOptions.
+  void try_boundary_sets(std::uint32_t o, const Attribute& am, const AdjSums& adj_m) {
+    const PreparedMrg& g = *g_[o];
+    auto& common = sc_.common;
+    common.clear();
+    for (std::uint32_t k = 0; k < sc_.cand.size(); ++k) {
+      for (std::uint32_t y : g.up(sc_.cand[k])) common.emplace_back(y, k);
+      for (std::uint32_t y : g.down(sc_.cand[k])) common.emplace_back(y, k);
+    }
+    std::sort(common.begin(), common.end());
+    for (std::size_t b = 0; b < common.size();) {
+      std::size_t e = b + 1;
+      while (e < common.size() && common[e].first == common[b].first) ++e;
+      const std::size_t k = e - b;
+      if (k >= 2) {
+        sc_.group.clear();
+        for (std::size_t j = b; j < e; ++j) sc_.group.push_back(sc_.cand[common[j].second]);
+        if (k <= max_exh_) {
+          for (std::uint32_t mask = 1; mask < (1u << k); ++mask) {
+            if (std::popcount(mask) < 2) continue;
+            sc_.cur_set.clear();
+            for (std::size_t j = 0; j < k; ++j)
+              if (mask & (1u << j)) sc_.cur_set.push_back(sc_.group[j]);
+            try_set(o, am, adj_m);
+          }
+        } else {
+          ++st_.set_bound_hits;
+          std::sort(sc_.group.begin(), sc_.group.end(), [&](std::uint32_t x, std::uint32_t y) {
+            const double sx = self_sim(g.attr(x)), sy = self_sim(g.attr(y));
+            return sx != sy ? sx > sy : x < y;
+          });
+          for (std::size_t len = 2; len <= k; ++len) {
+            sc_.cur_set.assign(sc_.group.begin(), sc_.group.begin() + static_cast<std::ptrdiff_t>(len));
+            try_set(o, am, adj_m);
+          }
+        }
+      }
+      b = e;
+    }
+  }
+
+  // Steps 2 and 3 for the selected node m of side s; returns the sim added
+  // to SIM, or -1 when m had no candidate and was removed.
+  double select(std::uint32_t s, std::uint32_t m, std::vector<MatchedPair>* pairs) {
+    const std::uint32_t o = 1 - s;
+    const PreparedMrg& gs = *g_[s];
+    const PreparedMrg& go = *g_[o];
+    const std::uint32_t range = gs.range(m);
+
+    // Candidates (5.2): same level and range, parent matched to m's parent,
+    // equal MLIST, in NLIST.
+    sc_.cand.clear();
+    auto test = [&](std::uint32_t c) {
+      if (go.range(c) == range && sc_.side[o].state[c] == k_in_nlist && mlist_equal(s, m, o, c))
+        sc_.cand.push_back(c);
+    };
+    if (gs.level(m) == 0) {
+      for (std::uint32_t c = go.level_begin(0); c < go.level_end(0); ++c) test(c);
+    } else {
+      const std::uint32_t p = sc_.side[s].pair_of[gs.parent(m)];
+      const std::uint32_t b = o == 0 ? sc_.pair_off[p] : sc_.pair_mid[p];
+      const std::uint32_t e = o == 0 ? sc_.pair_mid[p] : sc_.pair_off[p + 1];
+      for (std::uint32_t k = b; k < e; ++k)
+        for (std::uint32_t c : go.children(sc_.pair_nodes[k])) test(c);
+      if (e - b > 1) std::sort(sc_.cand.begin(), sc_.cand.end());
+    }
+    if (sc_.cand.empty()) {
+      sc_.side[s].state[m] = k_removed;
+      ++st_.removed;
+      return -1;
+    }
+
+    const Attribute& am = gs.attr(m);
+    const AdjSums adj_m = adj_sums(s, &m, 1);
+    best_set_size_ = 0;
+    best_mat_ = 0;
+    for (std::uint32_t c : sc_.cand) {
+      sc_.cur_set.assign(1, c);
+      ++st_.singles_tried;
+      consider(mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1)), sc_.cur_set);
+    }
+    if (sets_ && sc_.cand.size() >= 2) try_boundary_sets(o, am, adj_m);
+
+    // Step 3: into MPAIR, label propagation, children into NLIST.
+    const auto label = static_cast<std::uint32_t>(sc_.pair_off.size() - 1);
+    Attribute set_attr;
+    for (std::uint32_t c : sc_.best_set) set_attr += go.attr(c);
+    const double sim = attribute_sim(am, set_attr, w_);
+    if (s == 0) {
+      sc_.pair_nodes.push_back(m);
+      sc_.pair_mid.push_back(static_cast<std::uint32_t>(sc_.pair_nodes.size()));
+      sc_.pair_nodes.insert(sc_.pair_nodes.end(), sc_.best_set.begin(), sc_.best_set.end());
+    } else {
+      sc_.pair_nodes.insert(sc_.pair_nodes.end(), sc_.best_set.begin(), sc_.best_set.end());
+      sc_.pair_mid.push_back(static_cast<std::uint32_t>(sc_.pair_nodes.size()));
+      sc_.pair_nodes.push_back(m);
+    }
+    sc_.pair_off.push_back(static_cast<std::uint32_t>(sc_.pair_nodes.size()));
+    sc_.side[s].state[m] = k_matched;
+    sc_.side[s].pair_of[m] = label;
+    for (std::uint32_t c : sc_.best_set) {
+      sc_.side[o].state[c] = k_matched;
+      sc_.side[o].pair_of[c] = label;
+    }
+    propagate(s, &m, 1, label);
+    propagate(o, sc_.best_set.data(), sc_.best_set.size(), label);
+    for (std::uint32_t c : gs.children(m)) enter(s, c);
+    for (std::uint32_t n : sc_.best_set)
+      for (std::uint32_t c : go.children(n)) enter(o, c);
+    ++st_.matches;
+    if (sc_.best_set.size() > 1) ++st_.set_matches;
+
+    if (pairs) {
+      MatchedPair mp;
+      mp.level = gs.level(m);
+      mp.sim = sim;
+      std::vector<NodeId>& mine = s == 0 ? mp.r_nodes : mp.s_nodes;
+      std::vector<NodeId>& theirs = s == 0 ? mp.s_nodes : mp.r_nodes;
+      mine.push_back(NodeId(m));
+      for (std::uint32_t c : sc_.best_set) theirs.push_back(NodeId(c));
+      pairs->push_back(std::move(mp));
+    }
+    return sim;
+  }
+
+  const PreparedMrg* g_[2];
+  double w_;
+  bool sets_;
+  std::uint32_t max_exh_;
+  MatchScratch::Impl& sc_;
+  MatchStats& st_;
+  double best_mat_ = 0;
+  std::size_t best_set_size_ = 0;
+};
+
+// Runs on the canonical order of (r, s); mirrors pairs back when swapped.
+double run_canonical(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options,
+                     MatchScratch& scratch, MatchStats& stats, std::vector<MatchedPair>* pairs) {
+  check_options(options);
+  check_comparable(r, s);
+  const bool swapped = PreparedMrg::compare(r, s) > 0;
+  Matcher matcher(swapped ? s : r, swapped ? r : s, options, MatchAccess::get(scratch), stats);
+  const double sim = matcher.run(pairs);
+  if (swapped && pairs)
+    for (auto& p : *pairs) std::swap(p.r_nodes, p.s_nodes);
+  return sim;
+}
+
+}  // namespace
+
+MatchResult match(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch) {
+  MatchResult result;
+  result.similarity = run_canonical(r, s, options, scratch, result.stats, &result.pairs);
+  return result;
+}
+
+MatchResult match(const Mrg& r, const Mrg& s, const MatchOptions& options) {
+  if (r.params.rnum != s.params.rnum)
+    throw InputError(fmt::format("match: MRGs built with different rnum ({} and {})", r.params.rnum, s.params.rnum));
+  const PreparedMrg pr(r, "first MRG");
+  const PreparedMrg ps(s, "second MRG");
+  MatchScratch scratch;
+  return match(pr, ps, options, scratch);
+}
+
+double similarity(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch) {
+  MatchStats stats;
+  return run_canonical(r, s, options, scratch, stats, nullptr);
+}
+
+}  // namespace topomatch

@@ -1,0 +1,87 @@
+#pragma once
+// Topology Matching: SIM(R, S) of two MRGs and the matched R-node pairs
+// (paper section 5). Choices the paper leaves open are in docs/matching.md.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "match/prepared.h"
+#include "reeb/mrg.h"
+
+namespace topomatch {
+
+struct MatchOptions {
+  /// Weight of a(m) against l(m) in sim (section 5.4); the paper uses 0.5. In [0, 1].
+  double w = 0.5;
+  /// Section 5.5: let a node match a set of candidates adjacent to one common
+  /// R-node. Off gives the one-to-one matcher of 5.3 alone.
+  bool boundary_sets = true;
+  /// Bound of the 5.5 search: for each common neighbour, every subset (of
+  /// size >= 2) of the candidates adjacent to it is tried when there are at
+  /// most this many; otherwise only the prefixes (size 2, 3, ...) of those
+  /// candidates ordered by decreasing sim(n, n) (MatchStats::set_bound_hits
+  /// counts these). In [2, 16].
+  std::uint32_t max_exhaustive_set = 4;
+};
+
+/// One element of MPAIR: one node on one side and one or more on the other
+/// (more only for a 5.5 boundary set). Ids are those of the Mrg passed in.
+struct MatchedPair {
+  std::uint32_t level = 0;
+  std::vector<NodeId> r_nodes;  ///< increasing id
+  std::vector<NodeId> s_nodes;  ///< increasing id
+  double sim = 0;               ///< sim(sum of r attributes, sum of s attributes)
+};
+
+struct MatchStats {
+  std::uint64_t selections = 0;      ///< nodes taken from NLIST (matched or removed)
+  std::uint64_t matches = 0;         ///< elements of MPAIR
+  std::uint64_t set_matches = 0;     ///< of which with a boundary set (5.5)
+  std::uint64_t removed = 0;         ///< selected nodes without any candidate
+  std::uint64_t singles_tried = 0;   ///< single candidates scored with mat
+  std::uint64_t sets_tried = 0;      ///< boundary sets scored with mat
+  std::uint64_t set_bound_hits = 0;  ///< common neighbours whose subsets were bounded to prefixes
+  std::uint64_t label_appends = 0;   ///< matching labels appended to MLISTs
+};
+
+struct MatchResult {
+  double similarity = 0;          ///< SIM(R, S) in [0, 1]
+  std::vector<MatchedPair> pairs; ///< MPAIR in match order
+  MatchStats stats;
+};
+
+/// Reusable buffers of the matcher, so that matching one query against many
+/// MRGs allocates nothing after the first few matches. One per thread.
+class MatchScratch {
+public:
+  MatchScratch();
+  ~MatchScratch();
+  MatchScratch(MatchScratch&&) noexcept;
+  MatchScratch& operator=(MatchScratch&&) noexcept;
+  struct Impl;
+
+private:
+  friend struct MatchAccess;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs the matching algorithm of section 5 (5.1 steps 1-4, 5.2 rules, 5.3
+/// selection by sim(m, m) and choice by mat, 5.5 boundary sets) and returns
+/// SIM(R, S) with MPAIR. Deterministic and argument-order free:
+/// match(s, r) gives the same similarity bit for bit and the mirrored pairs.
+/// Throws InputError if the MRGs have different rnum, if either is malformed
+/// (see PreparedMrg) or if options are out of range.
+MatchResult match(const Mrg& r, const Mrg& s, const MatchOptions& options = {});
+MatchResult match(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch);
+
+/// SIM(R, S) only: the same computation as match() without recording pairs,
+/// for search. Same throws.
+double similarity(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch);
+
+/// sim(x, y) of section 5.4: w min(a) + (1 - w) min(l).
+inline double attribute_sim(const Attribute& x, const Attribute& y, double w) {
+  return w * (x.a < y.a ? x.a : y.a) + (1 - w) * (x.l < y.l ? x.l : y.l);
+}
+
+}  // namespace topomatch

@@ -1,0 +1,91 @@
+#pragma once
+// An MRG in the flat form the matcher reads (paper section 5), built once per
+// MRG and reused across many matches (a database search matches one query
+// against every stored MRG).
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "reeb/mrg.h"
+
+namespace topomatch {
+
+/// Where a neighbour lies relative to a node m of level L and range r. Each
+/// slot is one mu_n-range [s, t), the same for every node of m's level and
+/// range, so adj([s, t), m) of section 5.3 is one sum per slot.
+enum class AdjSlot : std::uint8_t {
+  same_below = 0,    ///< level L, range r - 1 (same-level R-edge)
+  same_above = 1,    ///< level L, range r + 1
+  coarser_below = 2, ///< level L - 1, across m's lower boundary (cross R-edge)
+  coarser_above = 3, ///< level L - 1, across m's upper boundary
+  finer_below = 4,   ///< level L + 1, range 2r - 1
+  finer_above = 5,   ///< level L + 1, range 2r + 2
+};
+inline constexpr std::size_t adj_slot_count = 6;
+
+/// Read-only matcher view of one Mrg: per-node level, range, attribute and
+/// parent; CSR children; CSR same-level neighbours split by direction (for
+/// label propagation and 5.5 common neighbours); CSR neighbours over all
+/// R-edges with their AdjSlot (for mat); a content key giving MRGs a total
+/// order (for argument-order-free matching). Size O(nodes + edges).
+class PreparedMrg {
+public:
+  static constexpr std::uint32_t none = 0xffffffffu;
+
+  /// Checks everything the matcher indexes (level offsets, levels and ranges
+  /// of nodes, parents, every R-edge joins adjacent mu_n-ranges, attributes
+  /// finite and >= 0); throws InputError naming `what` on the first problem.
+  /// Does not require Mrg::child_offsets (children are derived from parents)
+  /// nor part data.
+  explicit PreparedMrg(const Mrg& mrg, const std::string& what = "MRG");
+
+  std::uint32_t rnum() const { return rnum_; }
+  std::uint32_t node_count() const { return static_cast<std::uint32_t>(level_.size()); }
+  std::uint32_t level_begin(std::uint32_t level) const { return level_offsets_[level]; }
+  std::uint32_t level_end(std::uint32_t level) const { return level_offsets_[level + 1]; }
+
+  std::uint32_t level(std::uint32_t i) const { return level_[i]; }
+  std::uint32_t range(std::uint32_t i) const { return range_[i]; }
+  const Attribute& attr(std::uint32_t i) const { return attr_[i]; }
+  /// Parent id, or `none` at level 0.
+  std::uint32_t parent(std::uint32_t i) const { return parent_[i]; }
+
+  std::span<const std::uint32_t> children(std::uint32_t i) const { return span(child_off_, child_, i); }
+  /// Same-level neighbours in range r + 1 (monotonic increase), increasing id.
+  std::span<const std::uint32_t> up(std::uint32_t i) const { return span(up_off_, up_, i); }
+  /// Same-level neighbours in range r - 1 (monotonic decrease), increasing id.
+  std::span<const std::uint32_t> down(std::uint32_t i) const { return span(down_off_, down_, i); }
+  /// Neighbours over same-level and cross-level R-edges, increasing id;
+  /// adj_slots(i)[k] is the AdjSlot of adj(i)[k].
+  std::span<const std::uint32_t> adj(std::uint32_t i) const { return span(adj_off_, adj_, i); }
+  std::span<const std::uint8_t> adj_slots(std::uint32_t i) const {
+    return {adj_slot_.data() + adj_off_[i], adj_off_[i + 1] - adj_off_[i]};
+  }
+
+  /// Total order on MRG content (rnum, nodes, R-edges): -1, 0 or 1. Two MRGs
+  /// compare 0 only if the matcher sees them as identical. A 64-bit
+  /// fingerprint decides first; equal fingerprints fall back to the content.
+  static int compare(const PreparedMrg& x, const PreparedMrg& y);
+  std::uint64_t fingerprint() const { return fingerprint_; }
+
+private:
+  static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& off,
+                                             const std::vector<std::uint32_t>& data, std::uint32_t i) {
+    return {data.data() + off[i], off[i + 1] - off[i]};
+  }
+
+  std::uint32_t rnum_ = 0;
+  std::vector<std::uint32_t> level_offsets_;
+  std::vector<std::uint32_t> level_, range_, parent_;
+  std::vector<Attribute> attr_;
+  std::vector<std::uint32_t> child_off_, child_;
+  std::vector<std::uint32_t> up_off_, up_, down_off_, down_;
+  std::vector<std::uint32_t> adj_off_, adj_;
+  std::vector<std::uint8_t> adj_slot_;
+  std::vector<std::uint64_t> content_;
+  std::uint64_t fingerprint_ = 0;
+};
+
+}  // namespace topomatch
