@@ -11,6 +11,10 @@
 
 namespace topomatch {
 
+/// Largest supported resolution number: the finest level has 2^(max_rnum - 1)
+/// mu_n-ranges. Builders and readers reject larger rnum.
+inline constexpr std::uint32_t max_rnum = 20;
+
 struct RNodeTag;
 /// Index of an R-node in Mrg::nodes.
 using NodeId = StrongId<RNodeTag>;
