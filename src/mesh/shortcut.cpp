@@ -53,7 +53,10 @@ bool segment_in_union(P2 a, P2 b, const Tri2* tris, std::size_t count, double ep
     }
     if (lo <= hi) cover[covers++] = {lo, hi};
   }
-  std::sort(cover.begin(), cover.begin() + static_cast<std::ptrdiff_t>(covers));
+  // At most three intervals: an insertion sort (std::sort here trips a false
+  // -Warray-bounds in g++ 12 at -O3).
+  for (std::size_t q = 1; q < covers; ++q)
+    for (std::size_t k = q; k > 0 && cover[k] < cover[k - 1]; --k) std::swap(cover[k], cover[k - 1]);
   const double tol = eps / len;
   double reach = 0;
   for (std::size_t q = 0; q < covers; ++q) {
