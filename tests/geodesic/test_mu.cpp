@@ -14,6 +14,7 @@
 #include "geodesic/meshes.h"
 #include "geodesic/mu.h"
 #include "mesh/io.h"
+#include "mesh/shortcut.h"
 #include "testing/testing.h"
 
 namespace topomatch {
@@ -105,7 +106,7 @@ TEST(Mu, IcosphereIsNearlyConstant) {
   // levels); measured 0.0073. Mesh edges alone follow only 6 directions and
   // give 0.0235 (docs/geodesic.md).
   const TriMesh m = make_icosphere(5);
-  const MuResult with = compute_mu(m, geotest::flip_diagonals(m));
+  const MuResult with = compute_mu(m, shortcut_edges(m));
   const MuResult without = compute_mu(m, {});
   expect_all_finite(with);
   expect_all_finite(without);
@@ -262,22 +263,29 @@ TEST(Mu, DegenerateComponentsStayFinite) {
   EXPECT_LE(max_abs_diff(sphere.mu_n, std::vector<double>(r.mu_n.begin(), r.mu_n.begin() + first)), 1e-6);
 }
 
-TEST(Mu, ShortcutEdgesShortenDistances) {
-  // Hand-made extra edges across each pair of adjacent triangles (the flip
-  // diagonal, with its unfolded length): mu can only decrease where bases stay.
+TEST(Mu, ShortcutEdgesBringGraphDistanceCloserToGeodesic) {
+  // What short-cut edges are for (section 4.1): on the unit sphere, graph
+  // distances from a vertex approach the great-circle distance. Chords are
+  // shorter than arcs, so the ratio may dip just below 1.
   const TriMesh m = make_icosphere(4);
-  std::vector<WeightedEdge> extra;
-  for (std::size_t t = 0; t + 1 < m.triangle_count(); t += 4) {
-    // In each 1-to-4 group, triangle t + 3 is the middle one, sharing an edge with t.
-    const Triangle a = m.triangles[t], c = m.triangles[t + 3];
-    extra.push_back({a[0], c[1], distance(m.positions[a[0]], m.positions[c[1]])});
+  const GeodesicGraph plain = build_geodesic_graph(m, {});
+  const GeodesicGraph with = build_geodesic_graph(m, shortcut_edges(m));
+  for (std::uint32_t source : {0u, 1000u}) {
+    const std::vector<std::uint64_t> a = heap_dijkstra(plain, source), b = heap_dijkstra(with, source);
+    double error_plain = 0, error_with = 0;
+    std::size_t count = 0;
+    for (std::uint32_t v = 0; v < m.vertex_count(); ++v) {
+      const double arc = std::acos(std::clamp(dot(m.positions[source], m.positions[v]), -1.0, 1.0));
+      const double da = double(a[v]) * plain.unit, db = double(b[v]) * with.unit;
+      ASSERT_LE(db, da * (1 + 1e-6)) << v;
+      if (arc < 0.3) continue;
+      ASSERT_GT(db, arc * 0.99);
+      error_plain += da / arc - 1;
+      error_with += db / arc - 1;
+      ++count;
+    }
+    EXPECT_LT(error_with / count, 0.5 * error_plain / count) << "plain " << error_plain / count;
   }
-  const MuResult with = compute_mu(m, extra);
-  const MuResult without = compute_mu(m, {});
-  expect_all_finite(with);
-  ASSERT_EQ(with.bases, without.bases);
-  for (std::size_t v = 0; v < m.vertex_count(); ++v) ASSERT_LE(with.mu[v], without.mu[v] * (1 + 1e-12));
-  EXPECT_LT(with.mu[0], without.mu[0]);
 }
 
 TEST(Mu, RejectsBadInput) {
