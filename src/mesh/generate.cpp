@@ -145,7 +145,69 @@ TriMesh make_capped_cylinder(double radius, double length, unsigned segments) {
   return mesh;
 }
 
-TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& lo, const Vec3& hi, double cell) {
+namespace {
+
+Vec3 gradient(const std::function<double(const Vec3&)>& f, const Vec3& p, double h) {
+  Vec3 g{};
+  for (int k = 0; k < 3; ++k) {
+    Vec3 a = p, b = p;
+    a[k] += h;
+    b[k] -= h;
+    g[k] = (f(a) - f(b)) / (2 * h);
+  }
+  return g;
+}
+
+// Tangential relaxation with projection onto f = 0 (see mesh_implicit).
+void relax_on_implicit(TriMesh& mesh, const std::function<double(const Vec3&)>& f, double cell, unsigned iterations) {
+  const std::size_t n = mesh.vertex_count();
+  std::vector<std::vector<std::uint32_t>> ring(n);
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ring[t[k]].push_back(t[(k + 1) % 3]), ring[t[k]].push_back(t[(k + 2) % 3]);
+  for (auto& r : ring) {
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+  }
+  const double h = 1e-3 * cell;
+  auto normal_of = [&](const std::vector<Vec3>& pos, const Triangle& t) {
+    return cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]);
+  };
+  // The marching-tetrahedra triangles face along the gradient; a relaxed one must
+  // still face the same way as before (within 90 degrees) and keep 10% of its area.
+  auto acceptable = [&](const std::vector<Vec3>& pos, const std::vector<Vec3>& old_normal) {
+    for (std::size_t i = 0; i < mesh.triangle_count(); ++i) {
+      Vec3 normal = normal_of(pos, mesh.triangles[i]);
+      if (!(dot(normal, old_normal[i]) > 0) || norm(normal) < 0.1 * norm(old_normal[i])) return false;
+    }
+    return true;
+  };
+  for (unsigned it = 0; it < iterations; ++it) {
+    std::vector<Vec3> area(mesh.triangle_count());
+    for (std::size_t i = 0; i < area.size(); ++i) area[i] = normal_of(mesh.positions, mesh.triangles[i]);
+    std::vector<Vec3> next = mesh.positions;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (ring[v].empty()) continue;
+      const Vec3& p = mesh.positions[v];
+      Vec3 mean{0, 0, 0};
+      for (std::uint32_t w : ring[v]) mean = mean + mesh.positions[w];
+      mean = mean * (1.0 / ring[v].size());
+      Vec3 g = gradient(f, p, h);
+      double gg = dot(g, g);
+      if (!(gg > 0)) continue;
+      Vec3 step = (mean - p) * 0.5;
+      Vec3 q = p + step - g * (dot(step, g) / gg);
+      for (int newton = 0; newton < 2; ++newton) q = q - g * (f(q) / gg);  // gradient varies little within a cell
+      if (distance(q, p) < cell) next[v] = q;  // never jump across the grid
+    }
+    if (!acceptable(next, area)) break;
+    mesh.positions = std::move(next);
+  }
+}
+
+}  // namespace
+
+TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& lo, const Vec3& hi, double cell,
+                      unsigned relax_iterations) {
   if (!(cell > 0) || !std::isfinite(cell)) throw InputError("mesh_implicit: cell size must be positive");
   std::array<std::size_t, 3> n{};
   double points = 1;
@@ -232,6 +294,7 @@ TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& l
           }
         }
       }
+  relax_on_implicit(mesh, f, cell, relax_iterations);
   return mesh;
 }
 
@@ -252,7 +315,7 @@ TriMesh make_genus_surface(unsigned genus, unsigned resolution, double tube_radi
   const double ext = major + tube_radius + margin;
   Vec3 lo{centres.front()[0] - ext, -ext, -tube_radius - margin};
   Vec3 hi{centres.back()[0] + ext, ext, tube_radius + margin};
-  return mesh_implicit(f, lo, hi, cell);
+  return mesh_implicit(f, lo, hi, cell, kImplicitRelaxIterations);
 }
 
 std::vector<Vec3> limb_directions(unsigned k) {
@@ -304,7 +367,7 @@ TriMesh make_limbs(unsigned k, const LimbOptions& options) {
   };
   const double cell = 2.0 / options.resolution;
   const double ext = reach + 2 * cell + options.blend;
-  return mesh_implicit(f, Vec3{-ext, -ext, -ext}, Vec3{ext, ext, ext}, cell);
+  return mesh_implicit(f, Vec3{-ext, -ext, -ext}, Vec3{ext, ext, ext}, cell, kImplicitRelaxIterations);
 }
 
 TriMesh subdivide_1to4(const TriMesh& mesh) {

@@ -44,14 +44,25 @@ TriMesh make_capped_cylinder(double radius, double length, unsigned segments);
 /// the result is watertight and edge-manifold wherever f > 0 on the box
 /// boundary; triangles face from f < 0 towards f >= 0. A surface vertex is never
 /// placed closer than 1% of an edge to a grid point (avoids zero-area triangles).
+/// `relax_iterations` > 0 then improves the marching-tetrahedra slivers without
+/// changing connectivity: each iteration moves every vertex halfway towards the
+/// mean of its neighbours within the tangent plane (normal = gradient of f by
+/// central differences at the old position), then projects it back onto f = 0
+/// by two steps along that gradient; an iteration after which some triangle
+/// would turn by 90 degrees or more, or lose 90% of its area, is undone and
+/// ends the relaxation.
 /// Throws InputError if cell <= 0, the box is empty, or the grid would exceed
 /// 2^26 points.
-TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& lo, const Vec3& hi, double cell);
+TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& lo, const Vec3& hi, double cell,
+                      unsigned relax_iterations = 0);
+
+/// Number of relaxation iterations the implicit generators below use.
+inline constexpr unsigned kImplicitRelaxIterations = 4;
 
 /// A surface of genus g (1..3): g tori (major radius 1, tube radius
 /// `tube_radius`) with centres 2 apart along x in the z = 0 plane, so
 /// neighbouring tubes meet, joined by a smooth union and meshed by
-/// mesh_implicit with cell = 2.0 * (1 + tube_radius) / resolution (so
+/// mesh_implicit (kImplicitRelaxIterations) with cell = 2.0 * (1 + tube_radius) / resolution (so
 /// `resolution` is the number of cells across one torus). Centred at the origin.
 /// Throws InputError unless 1 <= genus <= 3, 16 <= resolution <= 512 and
 /// 0.15 <= tube_radius <= 0.5.
@@ -72,7 +83,8 @@ struct LimbOptions {
 /// fixed, well-spread directions: 1 +x; 2 +-x; 3 an equilateral triangle in
 /// the xy plane; 4 a regular tetrahedron; 5 a triangular bipyramid; 6 +-x, +-y,
 /// +-z; 7 a pentagonal bipyramid; 8 the cube corners. Smooth union meshed by
-/// mesh_implicit. Genus 0, one component. Throws InputError if k > 8,
+/// mesh_implicit (kImplicitRelaxIterations). Limbs thick enough to touch each
+/// other would merge and change the genus: keep limb_radius well below the gap. Genus 0, one component. Throws InputError if k > 8,
 /// limb_length <= 0, limb_radius not in (0.05, 1), blend < 0,
 /// length_scale has a size other than 0 or k or a factor not in (0, 4],
 /// or resolution is not in [8, 512].

@@ -61,20 +61,20 @@ SynthShape make_shape(std::size_t cls, Rng& rng, double detail) {
     case 0:
       s.class_name = "ellipsoid";
       s.mesh = make_ellipsoid(rng.uniform(0.6, 1.4), rng.uniform(0.6, 1.4), rng.uniform(0.6, 1.4),
-                              detail * rng.uniform(0.75, 1.25) >= 1.0 ? 4 : 3);
+                              detail * rng.uniform(0.75, 1.25) >= 1.0 ? 5 : 4);
       break;
     case 1: {
       s.class_name = "capsule";
       double radius = rng.uniform(0.3, 0.5), length = rng.uniform(1.5, 3.0);
-      s.mesh = make_capped_cylinder(radius, length, scaled(rng.uniform(16, 32), detail, 8, 256));
+      s.mesh = make_capped_cylinder(radius, length, scaled(rng.uniform(40, 64), detail, 12, 1024));
       break;
     }
     case 2: {
       s.class_name = "torus";
       s.genus = 1;
       double minor = rng.uniform(0.25, 0.45);
-      unsigned major_segments = scaled(rng.uniform(28, 48), detail, 12, 512);
-      s.mesh = make_torus(1.0, minor, major_segments, scaled(rng.uniform(14, 24), detail, 6, 256));
+      unsigned major_segments = scaled(rng.uniform(56, 96), detail, 24, 1024);
+      s.mesh = make_torus(1.0, minor, major_segments, scaled(rng.uniform(24, 40), detail, 12, 512));
       break;
     }
     case 3:
@@ -82,7 +82,7 @@ SynthShape make_shape(std::size_t cls, Rng& rng, double detail) {
       s.genus = static_cast<int>(cls) - 1;
       s.class_name = "genus" + std::to_string(s.genus);
       double tube = rng.uniform(0.28, 0.42);
-      s.mesh = make_genus_surface(static_cast<unsigned>(s.genus), scaled(rng.uniform(20, 30), detail, 16, 512), tube);
+      s.mesh = make_genus_surface(static_cast<unsigned>(s.genus), scaled(rng.uniform(s.genus == 2 ? 20 : 16, s.genus == 2 ? 28 : 22), detail, 16, 512), tube);
       break;
     }
     default: {
@@ -93,7 +93,7 @@ SynthShape make_shape(std::size_t cls, Rng& rng, double detail) {
       o.limb_radius = rng.uniform(0.22, 0.35);
       o.blend = rng.uniform(0.1, 0.2);
       for (unsigned i = 0; i < s.limbs; ++i) o.length_scale.push_back(rng.uniform(0.8, 1.25));
-      o.resolution = scaled(rng.uniform(18, 28), detail, 8, 512);
+      o.resolution = scaled(rng.uniform(16, 22), detail, 12, 512);
       s.mesh = make_limbs(s.limbs, o);
     }
   }

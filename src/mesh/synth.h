@@ -33,7 +33,7 @@ struct SynthCollection {
   std::vector<SynthShape> shapes;
 };
 
-/// The eight classes above (ellipsoid: random semi-axes, icosphere level 3 or 4;
+/// The eight classes above (ellipsoid: random semi-axes, icosphere level 4 or 5;
 /// capsule: make_capped_cylinder; torus: make_torus; genus2/3:
 /// make_genus_surface; limbsK: make_limbs with K limbs of random lengths and
 /// thickness). Each instance is then scaled per axis by a factor in [0.85, 1.15],

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -26,7 +26,7 @@ Topology topology(const TriMesh& m) {
   Topology t;
   t.vertices = m.vertex_count();
   t.faces = m.triangle_count();
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> directed;
   std::vector<std::uint32_t> parent(m.vertex_count());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t x) {
@@ -37,19 +37,23 @@ Topology topology(const TriMesh& m) {
   for (const Triangle& tri : m.triangles)
     for (int k = 0; k < 3; ++k) {
       std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
-      ++directed[{a, b}];
+      directed.emplace_back(a, b);
       used[a] = true;
       parent[find(a)] = find(b);
     }
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> undirected;
-  for (auto [e, c] : directed) {
-    if (c != 1) t.oriented = false;
-    undirected[std::minmax(e.first, e.second)] += c;
-  }
-  t.edges = undirected.size();
-  for (auto [e, c] : undirected) {
-    if (c != 2) t.closed_manifold = false;
-    if (!directed.count({e.second, e.first})) t.oriented = false;
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) t.oriented = false;
+  for (auto [a, b] : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), std::make_pair(b, a))) t.oriented = false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> undirected;
+  for (auto [a, b] : directed) undirected.push_back(std::minmax(a, b));
+  std::sort(undirected.begin(), undirected.end());
+  for (std::size_t i = 0; i < undirected.size();) {
+    std::size_t j = i;
+    while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
+    if (j - i != 2) t.closed_manifold = false;
+    ++t.edges;
+    i = j;
   }
   for (std::uint32_t v = 0; v < m.vertex_count(); ++v) {
     if (!used[v]) t.all_vertices_used = false;
@@ -74,7 +78,9 @@ void expect_closed_genus(const TriMesh& m, int genus) {
   EXPECT_EQ(t.components, 1u);
   EXPECT_EQ(t.euler(), 2 - 2 * genus);
   EXPECT_GT(signed_volume(m), 0);
-  for (std::size_t i = 0; i < m.triangle_count(); ++i) EXPECT_GT(triangle_area(m, i), 0) << "triangle " << i;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m.triangle_count(); ++i) smallest = std::min(smallest, triangle_area(m, i));
+  EXPECT_GT(smallest, 0);
 }
 
 TEST(Generate, IcosphereCountsAndRadius) {
@@ -153,11 +159,11 @@ TEST(Generate, LimbFiguresAreSpheresWithKTips) {
       TriMesh m = make_limbs(k, o);
       expect_closed_genus(m, 0);
       // Each limb reaches about 1 + length + radius along its direction.
-      for (const Vec3& d : limb_directions(k)) {
-        double reach = 0;
-        for (const Vec3& p : m.positions) reach = std::max(reach, dot(p, d));
-        EXPECT_NEAR(reach, 1 + o.limb_length + o.limb_radius, 2.0 / res);
-      }
+      const std::vector<Vec3> dirs = limb_directions(k);
+      std::vector<double> reach(k, 0.0);
+      for (const Vec3& p : m.positions)
+        for (unsigned i = 0; i < k; ++i) reach[i] = std::max(reach[i], dot(p, dirs[i]));
+      for (unsigned i = 0; i < k; ++i) EXPECT_NEAR(reach[i], 1 + o.limb_length + o.limb_radius, 2.0 / res);
     }
 }
 
@@ -183,6 +189,29 @@ TEST(Generate, LimbDirectionsAreUnitAndDistinct) {
       for (std::size_t j = 0; j < i; ++j) EXPECT_LT(dot(d[i], d[j]), 0.5);  // at least 60 degrees apart
     }
   }
+}
+
+double min_angle_degrees(const TriMesh& m) {
+  double best = 180;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k) {
+      Vec3 a = m.positions[t[(k + 1) % 3]] - m.positions[t[k]], b = m.positions[t[(k + 2) % 3]] - m.positions[t[k]];
+      best = std::min(best, std::acos(std::clamp(dot(a, b) / (norm(a) * norm(b)), -1.0, 1.0)) * 180 / std::numbers::pi);
+    }
+  return best;
+}
+
+TEST(Generate, RelaxationRemovesMarchingTetrahedraSlivers) {
+  auto f = [](const Vec3& p) { return std::sqrt(p[0] * p[0] / 4 + p[1] * p[1] + p[2] * p[2]) - 1.0; };
+  TriMesh raw = mesh_implicit(f, {-2.3, -1.3, -1.3}, {2.3, 1.3, 1.3}, 0.1, 0);
+  TriMesh relaxed = mesh_implicit(f, {-2.3, -1.3, -1.3}, {2.3, 1.3, 1.3}, 0.1, kImplicitRelaxIterations);
+  EXPECT_EQ(raw.triangles, relaxed.triangles);  // connectivity untouched
+  expect_closed_genus(relaxed, 0);
+  EXPECT_LT(min_angle_degrees(raw), 5);
+  EXPECT_GT(min_angle_degrees(relaxed), 10);
+  for (const Vec3& p : relaxed.positions) EXPECT_NEAR(f(p), 0, 1e-6);
+  EXPECT_GT(min_angle_degrees(make_genus_surface(3, 20)), 10);
+  EXPECT_GT(min_angle_degrees(make_limbs(6)), 10);
 }
 
 TEST(Generate, MeshImplicitSphere) {
