@@ -1,0 +1,379 @@
+// MRG binary and JSON formats: bit-exact round trips and a corpus of corrupt
+// inputs, each rejected with InputError. Also validate_mrg on broken graphs.
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+
+#include <zlib.h>
+
+#include "common/error.h"
+#include "mesh/generate.h"
+#include "reeb/build.h"
+#include "reeb/mrg_io.h"
+#include "reeb/test_build_util.h"
+#include "testing/testing.h"
+
+namespace topomatch {
+namespace {
+
+constexpr std::uint32_t rnum = 5;
+
+Mrg sample_mrg() {
+  TriMesh torus = make_torus(1.0, 0.3, 24, 12);
+  Mrg mrg = build_mrg(torus, test::height_mu(torus, 0), {.rnum = rnum});
+  mrg.params.base_radius_factor = 0.1 + 1e-17;
+  mrg.params.resample = false;
+  mrg.params.resample_factor = 1.0 / 3.0;
+  mrg.stats.vertices_resampled = 12345;
+  mrg.stats.dropped_triangles = 7;
+  mrg.stats.welded_vertices = 3;
+  mrg.stats.shortcut_edges = 11;
+  mrg.stats.base_vertices = 150;
+  mrg.stats.components = 1;
+  return mrg;
+}
+
+bool same_bits(double x, double y) { return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y); }
+
+void expect_identical(const Mrg& x, const Mrg& y, bool parts) {
+  EXPECT_EQ(x.params.rnum, y.params.rnum);
+  EXPECT_TRUE(same_bits(x.params.base_radius_factor, y.params.base_radius_factor));
+  EXPECT_EQ(x.params.resample, y.params.resample);
+  EXPECT_TRUE(same_bits(x.params.resample_factor, y.params.resample_factor));
+  EXPECT_EQ(x.params.shortcut_edges, y.params.shortcut_edges);
+  EXPECT_EQ(x.stats, y.stats);
+  EXPECT_TRUE(same_bits(x.stats.area, y.stats.area));
+  ASSERT_EQ(x.nodes.size(), y.nodes.size());
+  for (std::size_t i = 0; i < x.nodes.size(); ++i) {
+    const RNode &a = x.nodes[i], &b = y.nodes[i];
+    EXPECT_EQ(a.level, b.level);
+    EXPECT_EQ(a.range, b.range);
+    EXPECT_EQ(a.parent, b.parent);
+    for (auto [p, q] : {std::pair{a.attr.a, b.attr.a}, {a.attr.l, b.attr.l}, {a.area, b.area}, {a.mu_min, b.mu_min},
+                        {a.mu_max, b.mu_max}})
+      EXPECT_TRUE(same_bits(p, q)) << "node " << i;
+  }
+  EXPECT_EQ(x.level_offsets, y.level_offsets);
+  EXPECT_EQ(x.child_offsets, y.child_offsets);
+  EXPECT_EQ(x.children, y.children);
+  EXPECT_EQ(x.edges, y.edges);
+  EXPECT_EQ(x.cross_edges, y.cross_edges);
+  if (parts) {
+    ASSERT_EQ(x.vertex_mu_n.size(), y.vertex_mu_n.size());
+    for (std::size_t v = 0; v < x.vertex_mu_n.size(); ++v) EXPECT_TRUE(same_bits(x.vertex_mu_n[v], y.vertex_mu_n[v]));
+    EXPECT_EQ(x.part_offsets, y.part_offsets);
+    EXPECT_EQ(x.part_triangles, y.part_triangles);
+  } else {
+    EXPECT_FALSE(y.has_parts());
+    EXPECT_TRUE(y.vertex_mu_n.empty());
+    EXPECT_TRUE(y.part_triangles.empty());
+  }
+}
+
+// ---- binary patching helpers ------------------------------------------------
+
+void put_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<std::byte>((v >> (8 * i)) & 0xFF);
+}
+void put_u64(std::vector<std::byte>& b, std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) b[at + i] = static_cast<std::byte>((v >> (8 * i)) & 0xFF);
+}
+void fix_crc(std::vector<std::byte>& b) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  crc = crc32(crc, reinterpret_cast<const Bytef*>(b.data()), static_cast<uInt>(b.size() - 4));
+  put_u32(b, b.size() - 4, static_cast<std::uint32_t>(crc));
+}
+
+// Offsets of the layout in docs/mrg.md.
+constexpr std::size_t off_version = 8, off_flags = 12, off_rnum = 16, off_resample = 28;
+constexpr std::size_t off_levels = 110;
+constexpr std::size_t off_node_count = off_levels + 4 * (rnum + 1);
+constexpr std::size_t off_nodes = off_node_count + 4;
+constexpr std::size_t node_size = 48;
+
+std::size_t off_edge_count(const Mrg& m) { return off_nodes + node_size * m.nodes.size(); }
+
+void expect_rejected(const std::vector<std::byte>& bytes, const std::string& why) {
+  try {
+    decode_mrg(bytes, "corrupt.tmrg");
+    ADD_FAILURE() << "accepted: " << why;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("corrupt.tmrg: ", 0), 0u) << e.what();
+  }
+}
+
+TEST(MrgBinary, RoundTripIsBitExact) {
+  const Mrg mrg = sample_mrg();
+  for (bool parts : {true, false}) {
+    const auto bytes = encode_mrg(mrg, parts);
+    expect_identical(mrg, decode_mrg(bytes), parts);
+    EXPECT_EQ(encode_mrg(decode_mrg(bytes), parts), bytes);  // and the encoding is canonical
+  }
+  EXPECT_LT(encode_mrg(mrg, false).size(), encode_mrg(mrg, true).size());
+}
+
+TEST(MrgBinary, SameInputGivesSameBytes) {
+  EXPECT_EQ(encode_mrg(sample_mrg()), encode_mrg(sample_mrg()));
+}
+
+TEST(MrgBinary, LayoutMatchesDocumentation) {
+  const Mrg mrg = sample_mrg();
+  const auto bytes = encode_mrg(mrg, false);
+  EXPECT_EQ(std::memcmp(bytes.data(), "TMRG\r\n\x1a\n", 8), 0);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), mrg_format_version);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_rnum]), rnum);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_node_count]), mrg.nodes.size() & 0xFF);
+  EXPECT_EQ(bytes.size(), off_edge_count(mrg) + 4 + 8 * mrg.edges.size() + 4 + 8 * mrg.cross_edges.size() + 4);
+}
+
+TEST(MrgBinary, RejectsEveryTruncation) {
+  const auto bytes = encode_mrg(sample_mrg(), true);
+  for (std::size_t n = 0; n < bytes.size(); n += 7)
+    expect_rejected(std::vector<std::byte>(bytes.begin(), bytes.begin() + n), "truncated to " + std::to_string(n));
+  expect_rejected(std::vector<std::byte>(bytes.begin(), bytes.end() - 1), "last byte missing");
+}
+
+TEST(MrgBinary, RejectsFlippedBytes) {
+  const auto bytes = encode_mrg(sample_mrg(), true);
+  for (std::size_t at = 0; at < bytes.size(); at += 5) {
+    auto bad = bytes;
+    bad[at] ^= std::byte{0x5A};
+    expect_rejected(bad, "byte " + std::to_string(at) + " flipped");
+  }
+}
+
+TEST(MrgBinary, RejectsBadHeaderFields) {
+  const auto good = encode_mrg(sample_mrg(), true);
+  auto bad = good;
+  bad[0] = std::byte{'X'};
+  expect_rejected(bad, "wrong magic");
+  for (bool crc : {false, true}) {
+    bad = good;
+    put_u32(bad, off_version, 2);
+    if (crc) fix_crc(bad);
+    expect_rejected(bad, "version 2");
+  }
+  bad = good;
+  put_u32(bad, off_flags, 0x3);
+  fix_crc(bad);
+  expect_rejected(bad, "unknown flag");
+  for (std::uint32_t r : {0u, max_rnum + 1, 0xFFFFFFFFu}) {
+    bad = good;
+    put_u32(bad, off_rnum, r);
+    fix_crc(bad);
+    expect_rejected(bad, "rnum " + std::to_string(r));
+  }
+  bad = good;
+  bad[off_resample] = std::byte{2};
+  fix_crc(bad);
+  expect_rejected(bad, "boolean 2");
+  bad = good;
+  bad.push_back(std::byte{0});
+  fix_crc(bad);
+  expect_rejected(bad, "trailing byte");
+}
+
+TEST(MrgBinary, RejectsCountsTooLarge) {
+  const Mrg mrg = sample_mrg();
+  const auto good = encode_mrg(mrg, true);
+  for (std::uint32_t n : {0xFFFFFFFFu, 0x10000000u, static_cast<std::uint32_t>(mrg.nodes.size() + 1)}) {
+    auto bad = good;
+    put_u32(bad, off_node_count, n);
+    fix_crc(bad);
+    expect_rejected(bad, "node count " + std::to_string(n));
+    bad = good;
+    put_u32(bad, off_edge_count(mrg), n);
+    fix_crc(bad);
+    expect_rejected(bad, "edge count " + std::to_string(n));
+  }
+}
+
+TEST(MrgBinary, RejectsIndicesOutOfRange) {
+  const Mrg mrg = sample_mrg();
+  const auto good = encode_mrg(mrg, true);
+  const auto n = static_cast<std::uint32_t>(mrg.nodes.size());
+  auto patch = [&](std::size_t at, std::uint32_t v, const std::string& why) {
+    auto bad = good;
+    put_u32(bad, at, v);
+    fix_crc(bad);
+    expect_rejected(bad, why);
+  };
+  patch(off_edge_count(mrg) + 4, n + 5, "edge lower id");
+  patch(off_edge_count(mrg) + 8, n, "edge upper id");
+  patch(off_edge_count(mrg) + 4 + 8 * mrg.edges.size() + 4, 0xFFFFFFFEu, "cross edge id");
+  const std::size_t last_node = off_nodes + node_size * (n - 1);
+  patch(last_node + 4, n + 1, "parent id");
+  patch(last_node + 4, 0xFFFFFFFFu, "missing parent");
+  patch(last_node, 1u << (rnum - 1), "range beyond the level");
+  patch(off_levels + 4, n + 1, "level offset");
+  auto bad = good;
+  put_u64(bad, last_node + 8, std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN()));
+  fix_crc(bad);
+  expect_rejected(bad, "NaN attribute");
+  bad = good;
+  put_u64(bad, last_node + 8, std::bit_cast<std::uint64_t>(-1.0));
+  fix_crc(bad);
+  expect_rejected(bad, "negative attribute");
+  // Part triangles come last: make one entry repeat its predecessor.
+  bad = good;
+  put_u32(bad, bad.size() - 8, mrg.part_triangles[mrg.part_triangles.size() - 2]);
+  fix_crc(bad);
+  expect_rejected(bad, "part triangles not increasing");
+}
+
+// ---- JSON ---------------------------------------------------------------------
+
+void expect_json_rejected(const std::string& text, const std::string& why) {
+  try {
+    mrg_from_json(text, "bad.json");
+    ADD_FAILURE() << "accepted: " << why;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.json: ", 0), 0u) << e.what();
+  }
+}
+
+void replace_once(std::string& s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+}
+
+TEST(MrgJson, RoundTripIsBitExact) {
+  const Mrg mrg = sample_mrg();
+  for (bool parts : {true, false})
+    for (int indent : {-1, 2}) expect_identical(mrg, mrg_from_json(mrg_to_json(mrg, parts, indent)), parts);
+  const std::string text = mrg_to_json(mrg, false);
+  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":1,", 0), 0u) << text.substr(0, 60);
+  EXPECT_EQ(text.find("\"parts\""), std::string::npos);
+}
+
+TEST(MrgJson, RejectsCorruptDocuments) {
+  const std::string good = mrg_to_json(sample_mrg(), true);
+  for (std::size_t n = 0; n < good.size(); n += good.size() / 17 + 1) expect_json_rejected(good.substr(0, n), "truncated");
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {"\"format\":\"topomatch-mrg\"", "\"format\":\"something-else\""},
+      {"\"version\":1", "\"version\":2"},
+      {"\"version\":1", "\"version\":\"1\""},
+      {"\"rnum\":5", "\"rnum\":-5"},
+      {"\"rnum\":5", "\"rnum\":4"},
+      {"\"rnum\":5", "\"rnum\":99999999999"},
+      {"\"vertices\":", "\"vertices\":-"},
+      {"\"levels\":", "\"levelz\":"},
+      {"\"id\":0,", "\"id\":1,"},
+      {"\"range\":0,", "\"range\":\"zero\","},
+      {"\"parent\":null", "\"parent\":0"},
+      {"\"edges\":[[", "\"edges\":[[100000,"},
+      {"\"edges\":[[", "\"edges\":[[1.5,"},
+      {"\"cross_edges\":[[", "\"cross_edges\":[[7,7],["},
+      {"\"part_offsets\":[0", "\"part_offsets\":[1"},
+      {"\"vertex_mu_n\":[", "\"vertex_mu_n\":[2.0,"},
+      {"\"resample\":false", "\"resample\":0"},
+  };
+  for (const auto& [from, to] : edits) {
+    std::string bad = good;
+    replace_once(bad, from, to);
+    expect_json_rejected(bad, from + " -> " + to);
+  }
+  expect_json_rejected("[]", "array");
+  expect_json_rejected("{}", "empty object");
+  expect_json_rejected("", "empty");
+  expect_json_rejected("{\"format\":\"topomatch-mrg\",\"version\":1,\"params\":{\"rnum\":1}}", "incomplete");
+}
+
+// ---- files --------------------------------------------------------------------
+
+TEST(MrgFile, SaveAndLoadByExtension) {
+  const Mrg mrg = sample_mrg();
+  const auto dir = testing::scratch_dir();
+  for (const char* name : {"g.tmrg", "g.json", "G.JSON", "g"}) {
+    const auto path = dir / name;
+    save_mrg(path, mrg);
+    EXPECT_TRUE(looks_like_mrg_file(path)) << name;
+    expect_identical(mrg, load_mrg(path), true);
+    EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    std::ifstream in(path, std::ios::binary);
+    const char first = static_cast<char>(in.get());
+    EXPECT_EQ(first == '{', std::string(name).find("json") != std::string::npos ||
+                                std::string(name).find("JSON") != std::string::npos)
+        << name;
+  }
+  save_mrg(dir / "bare.tmrg", mrg, false);
+  EXPECT_FALSE(load_mrg(dir / "bare.tmrg").has_parts());
+}
+
+TEST(MrgFile, RecognisesOnlyMrgFiles) {
+  const auto dir = testing::scratch_dir();
+  auto write = [&](const char* name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return dir / name;
+  };
+  EXPECT_FALSE(looks_like_mrg_file(dir / "missing.tmrg"));
+  EXPECT_FALSE(looks_like_mrg_file(dir));
+  EXPECT_FALSE(looks_like_mrg_file(write("empty", "")));
+  EXPECT_FALSE(looks_like_mrg_file(write("mesh.off", "OFF\n3 1 0\n")));
+  EXPECT_FALSE(looks_like_mrg_file(write("other.json", "{\"format\": \"gltf\"}")));
+  EXPECT_TRUE(looks_like_mrg_file(write("spaced.json", " {\n \"format\" : \"topomatch-mrg\", \"version\": 1}")));
+  for (const char* name : {"missing.tmrg", "empty", "mesh.off", "other.json", "spaced.json"}) {
+    try {
+      load_mrg(dir / name);
+      ADD_FAILURE() << "loaded " << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+// ---- validate_mrg ----------------------------------------------------------------
+
+TEST(ValidateMrg, RejectsEachBrokenInvariant) {
+  const Mrg good = sample_mrg();
+  validate_mrg(good);
+  const std::uint32_t finest = good.level_begin(rnum - 1);
+  const std::vector<std::pair<std::string, std::function<void(Mrg&)>>> breaks = {
+      {"rnum", [](Mrg& m) { m.params.rnum = 4; }},
+      {"level offsets", [](Mrg& m) { m.level_offsets[2] = m.level_offsets[1]; }},
+      {"node level", [](Mrg& m) { m.nodes[1].level = 0; }},
+      {"range order", [&](Mrg& m) { std::swap(m.nodes[finest].range, m.nodes[finest + 2].range); }},
+      {"parent range", [&](Mrg& m) { m.nodes[finest].parent = NodeId(m.level_end(rnum - 2) - 1); }},
+      {"child offsets", [](Mrg& m) { m.child_offsets[1] += 1; }},
+      {"child order", [](Mrg& m) { std::swap(m.children[0], m.children[1]); }},
+      {"edge levels", [&](Mrg& m) { m.edges.back().upper = NodeId(0); }},
+      {"edge ranges", [&](Mrg& m) { m.edges.back().lower = m.edges.back().upper; }},
+      {"edge order", [](Mrg& m) { std::swap(m.edges.front(), m.edges.back()); }},
+      {"duplicate edge", [](Mrg& m) { m.edges.insert(m.edges.begin(), m.edges.front()); }},
+      {"missing finest edge", [](Mrg& m) { m.edges.pop_back(); }},
+      {"missing coarse edge", [](Mrg& m) { m.edges.erase(m.edges.begin()); }},
+      {"missing cross edge", [](Mrg& m) { m.cross_edges.pop_back(); }},
+      {"cross edge levels", [](Mrg& m) { m.cross_edges.front().upper = NodeId(0); }},
+      {"negative area", [](Mrg& m) { m.nodes[3].area = -1; }},
+      {"infinite a", [](Mrg& m) { m.nodes[3].attr.a = std::numeric_limits<double>::infinity(); }},
+      {"mu outside range", [&](Mrg& m) { m.nodes[finest].mu_max = 0.9; }},
+      {"not a sum", [](Mrg& m) { m.nodes[0].attr.l *= 1.01; }},
+      {"level sum", [&](Mrg& m) { m.nodes[finest].attr.a += 0.01; }},
+      {"part offsets", [](Mrg& m) { m.part_offsets.pop_back(); }},
+      {"part order", [](Mrg& m) { std::swap(m.part_triangles[0], m.part_triangles[1]); }},
+      {"parts without mu", [](Mrg& m) { m.vertex_mu_n.clear(); }},
+      {"mu without parts", [](Mrg& m) {
+         m.part_offsets.clear();
+         m.part_triangles.clear();
+       }},
+  };
+  for (const auto& [name, mutate] : breaks) {
+    Mrg bad = good;
+    mutate(bad);
+    try {
+      validate_mrg(bad, "broken");
+      ADD_FAILURE() << "accepted: " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("broken: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace topomatch
