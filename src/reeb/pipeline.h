@@ -16,7 +16,7 @@ struct PipelineOptions {
   std::uint32_t rnum = 7;              ///< resolution number (section 6): K = 2^(rnum-1) ranges
   double base_radius_factor = 0.005;   ///< r = sqrt(factor * area(S)) (section 4.1)
   bool resample = true;                ///< split edges longer than p (section 4.1, Figure 5)
-  double resample_factor = 0.5;        ///< p = resample_factor * r (docs/preprocessing.md)
+  double resample_factor = 0.25;       ///< p = resample_factor * r (docs/preprocessing.md)
   std::size_t max_resampled_vertices = 4'000'000;  ///< bound on resampling work
   bool shortcut_edges = true;          ///< Figure 6
   bool keep_parts = true;              ///< keep per-vertex mu_n and finest T-set triangles

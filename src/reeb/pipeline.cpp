@@ -1,0 +1,99 @@
+#include "reeb/pipeline.h"
+
+#include <cmath>
+
+#include "common/error.h"
+#include "geodesic/mu.h"
+#include "mesh/clean.h"
+#include "mesh/io.h"
+#include "mesh/resample.h"
+#include "mesh/shortcut.h"
+#include "reeb/build.h"
+
+namespace topomatch {
+
+MrgParams mrg_params(const PipelineOptions& options) {
+  MrgParams p;
+  p.rnum = options.rnum;
+  p.base_radius_factor = options.base_radius_factor;
+  p.resample = options.resample;
+  p.resample_factor = options.resample ? options.resample_factor : 0.0;
+  p.shortcut_edges = options.shortcut_edges;
+  return p;
+}
+
+namespace {
+
+PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTimes times) {
+  if (options.rnum < 1 || options.rnum > 16) throw InputError("rnum must be between 1 and 16");
+  if (!(options.base_radius_factor > 0)) throw InputError("base radius factor must be positive");
+  Stopwatch watch;
+  PipelineResult result;
+  MeshStats& stats = result.mrg.stats;
+
+  CleanResult cleaned = clean_mesh(raw);
+  if (cleaned.mesh.triangles.empty()) throw InputError("mesh has no triangle of non-zero area");
+  stats.vertices = cleaned.mesh.vertex_count();
+  stats.triangles = cleaned.mesh.triangle_count();
+  stats.welded_vertices = cleaned.welded_vertices;
+  stats.dropped_triangles = cleaned.dropped_triangles;
+  stats.area = surface_area(cleaned.mesh);
+  times.add("clean", watch.lap());
+
+  const double radius = std::sqrt(options.base_radius_factor * stats.area);
+  TriMesh mesh = std::move(cleaned.mesh);
+  if (options.resample) {
+    ResampleOptions resample_options;
+    resample_options.max_edge_length = options.resample_factor * radius;
+    resample_options.max_vertices = std::max<std::size_t>(options.max_resampled_vertices, mesh.vertex_count());
+    mesh = resample(mesh, resample_options).mesh;
+  }
+  stats.vertices_resampled = mesh.vertex_count();
+  times.add("resample", watch.lap());
+
+  std::vector<WeightedEdge> shortcuts;
+  if (options.shortcut_edges) shortcuts = shortcut_edges(mesh);
+  stats.shortcut_edges = shortcuts.size();
+  times.add("shortcut", watch.lap());
+
+  MuOptions mu_options;
+  mu_options.base_radius_factor = options.base_radius_factor;
+  MuResult mu = compute_mu(mesh, shortcuts, mu_options);
+  stats.base_vertices = mu.bases.size();
+  stats.components = mu.components;
+  shortcuts = {};
+  times.add("mu", watch.lap());
+
+  MrgOptions mrg_options;
+  mrg_options.rnum = options.rnum;
+  mrg_options.keep_parts = options.keep_parts;
+  MeshStats kept = stats;
+  result.mrg = build_mrg(mesh, mu.mu_n, mrg_options);
+  result.mrg.stats = kept;
+  result.mrg.params = mrg_params(options);
+  times.add("mrg", watch.lap());
+
+  result.mesh = std::move(mesh);
+  result.times = std::move(times);
+  return result;
+}
+
+}  // namespace
+
+PipelineResult build_mrg_from_mesh(const TriMesh& raw, const PipelineOptions& options) {
+  return build(raw, options, {});
+}
+
+PipelineResult build_mrg_from_file(const std::filesystem::path& path, const PipelineOptions& options) {
+  Stopwatch watch;
+  TriMesh raw = load_mesh(path);
+  StageTimes times;
+  times.add("load", watch.lap());
+  try {
+    return build(raw, options, std::move(times));
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
+}
+
+}  // namespace topomatch
