@@ -1,0 +1,467 @@
+#include "db/database.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+#include <tbb/parallel_for.h>
+
+#include <cstring>
+
+#include "common/error.h"
+#include "common/version.h"
+#include "match/prepared.h"
+#include "reeb/mrg_io.h"
+
+namespace topomatch {
+
+namespace {
+
+constexpr int k_busy_timeout_ms = 10000;
+
+const char* k_schema = R"sql(
+CREATE TABLE meta(
+  key TEXT PRIMARY KEY NOT NULL,
+  value TEXT NOT NULL
+);
+CREATE TABLE models(
+  id INTEGER PRIMARY KEY,
+  path TEXT NOT NULL UNIQUE,
+  name TEXT NOT NULL,
+  hash TEXT NOT NULL,
+  size INTEGER NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+  error TEXT,
+  vertices INTEGER NOT NULL,
+  triangles INTEGER NOT NULL,
+  vertices_resampled INTEGER NOT NULL,
+  dropped_triangles INTEGER NOT NULL,
+  welded_vertices INTEGER NOT NULL,
+  shortcut_edges INTEGER NOT NULL,
+  base_vertices INTEGER NOT NULL,
+  components INTEGER NOT NULL,
+  area REAL NOT NULL,
+  rnodes INTEGER NOT NULL,
+  mrg BLOB,
+  d2 BLOB,
+  build_ms REAL NOT NULL
+);
+CREATE INDEX models_by_name ON models(name);
+)sql";
+
+const char* k_columns =
+    "path, name, hash, size, status, error, vertices, triangles, vertices_resampled, dropped_triangles, "
+    "welded_vertices, shortcut_edges, base_vertices, components, area, rnodes, mrg, d2, build_ms";
+
+nlohmann::json to_json(const DatabaseParams& p) {
+  return {{"mrg",
+           {{"rnum", p.mrg.rnum},
+            {"base_radius_factor", p.mrg.base_radius_factor},
+            {"resample", p.mrg.resample},
+            {"resample_factor", p.mrg.resample_factor},
+            {"shortcut_edges", p.mrg.shortcut_edges}}},
+          {"d2",
+           {{"pairs", p.d2.pairs}, {"bins", p.d2.bins}, {"max_ratio", p.d2.max_ratio}, {"seed", p.d2.seed}}}};
+}
+
+DatabaseParams params_from_json(const nlohmann::json& j) {
+  DatabaseParams p;
+  const auto& m = j.at("mrg");
+  p.mrg.rnum = m.at("rnum").get<std::uint32_t>();
+  p.mrg.base_radius_factor = m.at("base_radius_factor").get<double>();
+  p.mrg.resample = m.at("resample").get<bool>();
+  p.mrg.resample_factor = m.at("resample_factor").get<double>();
+  p.mrg.shortcut_edges = m.at("shortcut_edges").get<bool>();
+  const auto& d = j.at("d2");
+  p.d2.pairs = d.at("pairs").get<std::uint32_t>();
+  p.d2.bins = d.at("bins").get<std::uint32_t>();
+  p.d2.max_ratio = d.at("max_ratio").get<double>();
+  p.d2.seed = d.at("seed").get<std::uint64_t>();
+  return p;
+}
+
+// RAII connection and statements; every failure becomes a DatabaseError
+// naming the file.
+class Connection {
+public:
+  Connection(const std::filesystem::path& path, int flags) : path_(path.string()) {
+    int rc = sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr);
+    if (rc != SQLITE_OK) {
+      std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+      sqlite3_close_v2(db_);
+      db_ = nullptr;
+      throw DatabaseError(fmt::format("{}: cannot open: {}", path_, msg));
+    }
+    sqlite3_extended_result_codes(db_, 1);
+    sqlite3_busy_timeout(db_, k_busy_timeout_ms);
+  }
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+  ~Connection() { sqlite3_close_v2(db_); }
+
+  sqlite3* get() const { return db_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& context) const {
+    int code = sqlite3_errcode(db_) & 0xff;
+    std::string reason = sqlite3_errmsg(db_);
+    if (code == SQLITE_NOTADB) reason = "not a topomatch database (not an SQLite database at all)";
+    else if (code == SQLITE_CORRUPT) reason = "the database file is corrupt (" + reason + ")";
+    throw DatabaseError(fmt::format("{}: {}: {}", path_, context, reason));
+  }
+  void exec(const char* sql, const std::string& context) const {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+      sqlite3_free(err);
+      fail(context);
+    }
+  }
+
+private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+class Statement {
+public:
+  Statement(const Connection& c, const std::string& sql, std::string context) : c_(c), context_(std::move(context)) {
+    if (sqlite3_prepare_v2(c.get(), sql.c_str(), int(sql.size()), &s_, nullptr) != SQLITE_OK) c.fail(context_);
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(s_); }
+
+  /// True while a row is available.
+  bool step() {
+    int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    c_.fail(context_);
+  }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  void bind(int i, const std::string& v) { check(sqlite3_bind_text(s_, i, v.data(), int(v.size()), SQLITE_TRANSIENT)); }
+  void bind(int i, std::int64_t v) { check(sqlite3_bind_int64(s_, i, v)); }
+  void bind(int i, double v) { check(sqlite3_bind_double(s_, i, v)); }
+  void bind_null(int i) { check(sqlite3_bind_null(s_, i)); }
+  void bind_blob(int i, const void* data, std::size_t n) {
+    if (n == 0) return bind_null(i);
+    check(sqlite3_bind_blob64(s_, i, data, n, SQLITE_TRANSIENT));
+  }
+  std::int64_t integer(int i) const { return sqlite3_column_int64(s_, i); }
+  double real(int i) const { return sqlite3_column_double(s_, i); }
+  bool is_null(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL; }
+  std::string text(int i) const {
+    const unsigned char* t = sqlite3_column_text(s_, i);
+    return t ? std::string(reinterpret_cast<const char*>(t), std::size_t(sqlite3_column_bytes(s_, i))) : std::string();
+  }
+  template <class Byte>
+  std::vector<Byte> blob(int i) const {
+    const void* p = sqlite3_column_blob(s_, i);
+    std::size_t n = std::size_t(sqlite3_column_bytes(s_, i));
+    std::vector<Byte> out(n);
+    if (n) std::memcpy(out.data(), p, n);
+    return out;
+  }
+
+private:
+  void check(int rc) {
+    if (rc != SQLITE_OK) c_.fail(context_);
+  }
+  const Connection& c_;
+  sqlite3_stmt* s_ = nullptr;
+  std::string context_;
+};
+
+std::int64_t pragma_int(const Connection& c, const char* pragma) {
+  Statement s(c, fmt::format("PRAGMA {}", pragma), fmt::format("reading PRAGMA {}", pragma));
+  if (!s.step()) c.fail(fmt::format("reading PRAGMA {}", pragma));
+  return s.integer(0);
+}
+
+// Result of checking an existing file without writing to it.
+struct Checked {
+  bool empty = false;  // an SQLite file with no schema at all (e.g. 0 bytes)
+  DatabaseParams params;
+};
+
+Checked check_existing(const Connection& c) {
+  Checked out;
+  const std::string& path = c.path();
+  std::int64_t app_id = pragma_int(c, "application_id");
+  Statement objects(c, "SELECT count(*) FROM sqlite_master", "reading the schema");
+  objects.step();
+  std::int64_t object_count = objects.integer(0);
+  if (app_id == 0 && object_count == 0) {
+    out.empty = true;
+    return out;
+  }
+  if (app_id != database_application_id)
+    throw DatabaseError(fmt::format("{}: not a topomatch database (application id {:#x}, expected {:#x})", path,
+                                    std::uint32_t(app_id), std::uint32_t(database_application_id)));
+  {
+    Statement check(c, "PRAGMA quick_check", "checking integrity");
+    std::string first;
+    if (check.step()) first = check.text(0);
+    if (first != "ok") throw DatabaseError(fmt::format("{}: the database file is corrupt ({})", path, first));
+  }
+  std::int64_t version = pragma_int(c, "user_version");
+  if (version != database_schema_version)
+    throw DatabaseError(fmt::format("{}: schema version {} is not supported (this topomatch reads version {}){}", path,
+                                    version, database_schema_version,
+                                    version > database_schema_version ? "; it was written by a newer topomatch" : ""));
+  std::map<std::string, std::string> meta;
+  {
+    Statement s(c, "SELECT key, value FROM meta", "reading the meta table");
+    while (s.step()) meta[s.text(0)] = s.text(1);
+  }
+  if (meta["format"] != "topomatch-db")
+    throw DatabaseError(fmt::format("{}: not a topomatch database (meta table has no format 'topomatch-db')", path));
+  try {
+    out.params = params_from_json(nlohmann::json::parse(meta.at("params")));
+  } catch (const std::exception& e) {
+    throw DatabaseError(fmt::format("{}: the meta table's build parameters are unreadable ({})", path, e.what()));
+  }
+  // The columns this version reads must all be there.
+  Statement probe(c, fmt::format("SELECT {} FROM models LIMIT 0", k_columns), "reading the models table");
+  probe.step();
+  return out;
+}
+
+void write_meta(const Connection& c, const DatabaseParams& params) {
+  Statement s(c, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)", "writing the meta table");
+  for (auto [k, v] : std::initializer_list<std::pair<const char*, std::string>>{
+           {"format", "topomatch-db"},
+           {"schema_version", std::to_string(database_schema_version)},
+           {"params", to_json(params).dump()},
+           {"written_by", std::string("topomatch ") + version_string()}}) {
+    s.reset();
+    s.bind(1, std::string(k));
+    s.bind(2, v);
+    s.step();
+  }
+}
+
+}  // namespace
+
+std::string describe(const DatabaseParams& params) { return to_json(params).dump(); }
+
+struct Database::Impl {
+  std::unique_ptr<Connection> connection;
+};
+
+Database::Database(std::filesystem::path path, std::unique_ptr<Impl> impl, DatabaseParams params)
+    : path_(std::move(path)), impl_(std::move(impl)), params_(params) {}
+Database::Database(Database&&) noexcept = default;
+Database& Database::operator=(Database&&) noexcept = default;
+Database::~Database() = default;
+
+Database Database::open(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw DatabaseError(fmt::format("{}: no such database file (build one with `topomatch index`)", path.string()));
+  auto impl = std::make_unique<Impl>();
+  impl->connection = std::make_unique<Connection>(path, SQLITE_OPEN_READONLY);
+  Checked checked = check_existing(*impl->connection);
+  if (checked.empty)
+    throw DatabaseError(fmt::format("{}: empty database (build one with `topomatch index`)", path.string()));
+  return Database(path, std::move(impl), checked.params);
+}
+
+Database Database::open_for_writing(const std::filesystem::path& path, const DatabaseParams& params, bool rebuild) {
+  std::error_code ec;
+  bool fresh = !std::filesystem::exists(path, ec);
+  std::optional<DatabaseParams> stored;
+  if (!fresh) {
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw DatabaseError(fmt::format("{}: not a regular file", path.string()));
+    Connection ro(path, SQLITE_OPEN_READONLY);
+    Checked checked = check_existing(ro);
+    fresh = checked.empty;
+    if (!fresh) stored = checked.params;
+    if (stored && *stored != params && !rebuild)
+      throw DatabaseError(fmt::format(
+          "{}: built with other parameters (stored {}, requested {}); use the same options or --rebuild to "
+          "rebuild it",
+          path.string(), describe(*stored), describe(params)));
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->connection = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const Connection& c = *impl->connection;
+  c.exec("PRAGMA journal_mode=WAL", "enabling WAL mode");
+  c.exec("PRAGMA synchronous=FULL", "setting synchronous mode");
+  if (fresh) {
+    c.exec("BEGIN IMMEDIATE", "creating the schema");
+    // Someone may have created it since the check; then check it again.
+    Statement objects(c, "SELECT count(*) FROM sqlite_master", "reading the schema");
+    objects.step();
+    if (objects.integer(0) != 0) {
+      c.exec("ROLLBACK", "creating the schema");
+      throw DatabaseError(fmt::format("{}: created by another process meanwhile; run again", path.string()));
+    }
+    c.exec(fmt::format("PRAGMA application_id={}", database_application_id).c_str(), "creating the schema");
+    c.exec(fmt::format("PRAGMA user_version={}", database_schema_version).c_str(), "creating the schema");
+    c.exec(k_schema, "creating the schema");
+    write_meta(c, params);
+    c.exec("COMMIT", "creating the schema");
+  } else if (*stored != params) {
+    c.exec("BEGIN IMMEDIATE", "rebuilding");
+    c.exec("DELETE FROM models", "rebuilding");
+    write_meta(c, params);
+    c.exec("COMMIT", "rebuilding");
+  }
+  return Database(path, std::move(impl), params);
+}
+
+std::map<std::string, StoredFile> Database::stored_files() const {
+  std::map<std::string, StoredFile> out;
+  Statement s(*impl_->connection, "SELECT path, hash, status, mrg IS NOT NULL, d2 IS NOT NULL FROM models",
+              "reading the models table");
+  while (s.step()) out[s.text(0)] = {s.text(1), s.text(2) == "ok", s.integer(3) != 0, s.integer(4) != 0};
+  return out;
+}
+
+namespace {
+
+void insert(Statement& s, const ModelRecord& r) {
+  s.reset();
+  s.bind(1, r.path);
+  s.bind(2, r.name);
+  s.bind(3, r.hash);
+  s.bind(4, std::int64_t(r.size));
+  s.bind(5, std::string(r.ok ? "ok" : "failed"));
+  if (r.ok) s.bind_null(6);
+  else s.bind(6, r.error);
+  const MeshStats& st = r.stats;
+  s.bind(7, std::int64_t(st.vertices));
+  s.bind(8, std::int64_t(st.triangles));
+  s.bind(9, std::int64_t(st.vertices_resampled));
+  s.bind(10, std::int64_t(st.dropped_triangles));
+  s.bind(11, std::int64_t(st.welded_vertices));
+  s.bind(12, std::int64_t(st.shortcut_edges));
+  s.bind(13, std::int64_t(st.base_vertices));
+  s.bind(14, std::int64_t(st.components));
+  s.bind(15, st.area);
+  s.bind(16, std::int64_t(r.rnodes));
+  s.bind_blob(17, r.mrg.data(), r.mrg.size());
+  s.bind_blob(18, r.d2.data(), r.d2.size());
+  s.bind(19, r.build_ms);
+  s.step();
+}
+
+std::string insert_sql() {
+  return fmt::format("INSERT OR REPLACE INTO models({}) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                     k_columns);
+}
+
+}  // namespace
+
+void Database::put(const ModelRecord& record) { put_all({record}); }
+
+void Database::put_all(const std::vector<ModelRecord>& records) {
+  const Connection& c = *impl_->connection;
+  c.exec("BEGIN IMMEDIATE", "writing a model");
+  try {
+    Statement s(c, insert_sql(), "writing a model");
+    for (const ModelRecord& r : records) insert(s, r);
+  } catch (...) {
+    sqlite3_exec(c.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  c.exec("COMMIT", "committing a model");
+}
+
+std::vector<ModelRecord> Database::records(bool with_blobs) const {
+  std::vector<ModelRecord> out;
+  Statement s(*impl_->connection, fmt::format("SELECT {} FROM models ORDER BY path", k_columns),
+              "reading the models table");
+  while (s.step()) {
+    ModelRecord r;
+    r.path = s.text(0);
+    r.name = s.text(1);
+    r.hash = s.text(2);
+    r.size = std::uint64_t(s.integer(3));
+    r.ok = s.text(4) == "ok";
+    r.error = s.text(5);
+    r.stats.vertices = std::uint64_t(s.integer(6));
+    r.stats.triangles = std::uint64_t(s.integer(7));
+    r.stats.vertices_resampled = std::uint64_t(s.integer(8));
+    r.stats.dropped_triangles = std::uint64_t(s.integer(9));
+    r.stats.welded_vertices = std::uint64_t(s.integer(10));
+    r.stats.shortcut_edges = std::uint64_t(s.integer(11));
+    r.stats.base_vertices = std::uint64_t(s.integer(12));
+    r.stats.components = std::uint64_t(s.integer(13));
+    r.stats.area = s.real(14);
+    r.rnodes = std::uint64_t(s.integer(15));
+    if (with_blobs) {
+      r.mrg = s.blob<std::byte>(16);
+      r.d2 = s.blob<std::uint8_t>(17);
+    }
+    r.build_ms = s.real(18);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::size_t Database::count() const {
+  Statement s(*impl_->connection, "SELECT count(*) FROM models", "reading the models table");
+  s.step();
+  return std::size_t(s.integer(0));
+}
+
+std::vector<Entry> Database::load_entries(Descriptor descriptor, std::size_t* missing) const {
+  const Connection& c = *impl_->connection;
+  struct Raw {
+    std::string name, path;
+    std::vector<std::byte> mrg;
+    std::vector<std::uint8_t> d2;
+  };
+  std::vector<Raw> raw;
+  std::size_t lacking = 0;
+  c.exec("BEGIN", "reading the models");
+  try {
+    const char* column = descriptor == Descriptor::mrg ? "mrg" : "d2";
+    Statement s(c,
+                fmt::format("SELECT name, path, {0}, {0} IS NULL FROM models WHERE status = 'ok' ORDER BY name, path",
+                            column),
+                "reading the models");
+    while (s.step()) {
+      if (s.integer(3) != 0) {
+        ++lacking;
+        continue;
+      }
+      Raw r{s.text(0), s.text(1), {}, {}};
+      if (descriptor == Descriptor::mrg) r.mrg = s.blob<std::byte>(2);
+      else r.d2 = s.blob<std::uint8_t>(2);
+      raw.push_back(std::move(r));
+    }
+  } catch (...) {
+    sqlite3_exec(c.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  c.exec("COMMIT", "reading the models");
+  if (missing) *missing = lacking;
+
+  std::vector<Entry> entries(raw.size());
+  tbb::parallel_for(std::size_t(0), raw.size(), [&](std::size_t i) {
+    Entry& e = entries[i];
+    e.name = std::move(raw[i].name);
+    e.path = std::move(raw[i].path);
+    std::string what = fmt::format("{}: model '{}' ({})", path_.string(), e.name, e.path);
+    try {
+      if (descriptor == Descriptor::mrg) {
+        Mrg mrg = decode_mrg(raw[i].mrg, what);
+        e.mrg.emplace(mrg, what);
+        e.sums = range_sums(*e.mrg);
+      } else {
+        e.d2 = decode_d2(raw[i].d2, what);
+      }
+    } catch (const InputError& err) {
+      throw DatabaseError(fmt::format("damaged descriptor: {}", err.what()));
+    }
+  });
+  return entries;
+}
+
+}  // namespace topomatch

@@ -1,0 +1,115 @@
+#pragma once
+// The shape database: one SQLite file holding, per model, its name, source
+// path, content hash, mesh statistics, descriptor blobs (MRG without parts,
+// D2) and status, plus a meta table with the build parameters. Schema,
+// versioning and crash safety: docs/database.md.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/d2.h"
+#include "db/search.h"
+#include "reeb/mrg.h"
+
+namespace topomatch {
+
+/// PRAGMA application_id of every topomatch database ("TpMa").
+inline constexpr std::int32_t database_application_id = 0x54704d61;
+/// PRAGMA user_version: the schema version written and the only one read.
+inline constexpr std::int32_t database_schema_version = 1;
+/// File name used when --db is omitted.
+inline constexpr const char* default_database_name = "topomatch.db";
+
+/// Parameters every descriptor in one database was built with.
+struct DatabaseParams {
+  MrgParams mrg;
+  D2Options d2;
+  friend bool operator==(const DatabaseParams&, const DatabaseParams&) = default;
+};
+
+/// Human-readable form of the parameters, for messages and `--json`.
+std::string describe(const DatabaseParams& params);
+
+/// One row of the models table.
+struct ModelRecord {
+  std::string path;      ///< absolute, normalised; unique
+  std::string name;      ///< file name without its extensions
+  std::string hash;      ///< SHA-256 (hex) of the file's bytes
+  std::uint64_t size = 0;
+  bool ok = false;       ///< false: building failed, `error` says why
+  std::string error;
+  MeshStats stats;       ///< zero when failed
+  std::uint64_t rnodes = 0;
+  std::vector<std::byte> mrg;       ///< encode_mrg(mrg, false), empty if not built
+  std::vector<std::uint8_t> d2;     ///< encode_d2, empty if not built
+  double build_ms = 0;              ///< wall time of the build (not compared by equality)
+};
+
+/// What index needs to decide whether a file must be rebuilt.
+struct StoredFile {
+  std::string hash;
+  bool ok = false;
+  bool has_mrg = false;
+  bool has_d2 = false;
+};
+
+/// An open database. Not thread-safe: use one Database per thread.
+class Database {
+public:
+  /// Opens an existing database for reading (search, matrix, eval). The file
+  /// is first opened read-only and checked (SQLite integrity quick check,
+  /// application id, schema version, tables, meta); it is never modified.
+  /// Throws DatabaseError naming the file if it is missing, not a topomatch
+  /// database, corrupt, or of another schema version.
+  static Database open(const std::filesystem::path& path);
+
+  /// Opens for indexing, creating the file if it does not exist (or is an
+  /// empty SQLite database: no schema at all). An existing file is checked
+  /// read-only exactly as open() does before anything is written. If its
+  /// parameters differ from `params`, throws DatabaseError explaining the
+  /// difference unless `rebuild`, in which case every model row is deleted
+  /// and the new parameters recorded (one transaction). WAL mode,
+  /// synchronous=FULL: each put() is durable once it returns.
+  static Database open_for_writing(const std::filesystem::path& path, const DatabaseParams& params, bool rebuild);
+
+  Database(Database&&) noexcept;
+  Database& operator=(Database&&) noexcept;
+  ~Database();
+
+  const std::filesystem::path& path() const { return path_; }
+  const DatabaseParams& params() const { return params_; }
+
+  /// path -> state of every stored row.
+  std::map<std::string, StoredFile> stored_files() const;
+  /// Inserts or replaces the row of record.path, in its own transaction.
+  void put(const ModelRecord& record);
+  /// Inserts or replaces many rows in one transaction (bulk loading, bench).
+  void put_all(const std::vector<ModelRecord>& records);
+  /// Every row ordered by path; blobs included if `with_blobs`.
+  std::vector<ModelRecord> records(bool with_blobs = true) const;
+  std::size_t count() const;
+
+  /// The searchable entries (status ok and holding `descriptor`), ordered by
+  /// (name, path), read in one transaction so that a concurrent index run is
+  /// seen at one instant. Blobs are decoded in parallel. Throws DatabaseError
+  /// naming the file and model if a blob is damaged. Models lacking the
+  /// descriptor are counted in *missing (if given) and left out.
+  std::vector<Entry> load_entries(Descriptor descriptor, std::size_t* missing = nullptr) const;
+
+  struct Impl;
+
+private:
+  Database(std::filesystem::path path, std::unique_ptr<Impl> impl, DatabaseParams params);
+  std::filesystem::path path_;
+  std::unique_ptr<Impl> impl_;
+  DatabaseParams params_;
+};
+
+}  // namespace topomatch

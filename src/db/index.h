@@ -1,0 +1,69 @@
+#pragma once
+// Building a database from mesh files (`topomatch index`): walk the inputs,
+// build descriptors in parallel, commit each model from one writer thread in
+// its own transaction (docs/database.md, crash safety).
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "db/d2.h"
+#include "db/database.h"
+#include "reeb/pipeline.h"
+
+namespace topomatch {
+
+struct IndexOptions {
+  PipelineOptions pipeline;  ///< keep_parts is ignored: the database stores MRGs without parts
+  D2Options d2;
+  bool build_mrg = true;
+  bool build_d2 = true;
+};
+
+/// The parameters recorded in the database for these options.
+DatabaseParams database_params(const IndexOptions& options);
+
+/// A model's name: its file name without any extension ("17.off.gz" -> "17").
+std::string model_name(const std::filesystem::path& path);
+
+/// True if the file name ends in a mesh extension load_mesh reads, optionally
+/// followed by .gz (".off", ".PLY.gz", ".dae", ...).
+bool has_mesh_extension(const std::filesystem::path& path);
+
+/// The files to index: each input file as given (whatever its extension),
+/// and every file with a mesh extension under each input folder
+/// (recursively, following no symlinked folders). Absolute, normalised,
+/// sorted, without duplicates. Throws InputError naming an input that does
+/// not exist.
+std::vector<std::filesystem::path> collect_model_files(const std::vector<std::filesystem::path>& inputs);
+
+struct IndexFailure {
+  std::string path;
+  std::string error;
+};
+
+struct IndexSummary {
+  std::size_t total = 0;
+  std::size_t indexed = 0;  ///< built and committed (new or changed files, or earlier failures retried)
+  std::size_t skipped = 0;  ///< same path and hash already stored with every requested descriptor
+  std::size_t failed = 0;   ///< recorded with their error
+  std::vector<IndexFailure> failures;  ///< in file order
+};
+
+/// Indexes `files` (from collect_model_files) into `db`, whose params must be
+/// database_params(options). Descriptors are built in parallel (oneTBB); the
+/// calling thread writes each result in its own transaction as it arrives,
+/// so a killed run loses only models still being built. A file that fails
+/// is recorded with status failed and its error, and the run goes on.
+/// `progress(done, total)` is called on the calling thread after each file.
+/// Throws DatabaseError if writing fails (work in flight is abandoned).
+IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>& files, const IndexOptions& options,
+                         const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// The record index_files would write for one file (no database involved).
+/// Never throws for a bad file: the record then has ok == false.
+ModelRecord build_record(const std::filesystem::path& file, const IndexOptions& options);
+
+}  // namespace topomatch

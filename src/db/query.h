@@ -1,0 +1,31 @@
+#pragma once
+// Turning a search query (a mesh file, an MRG file or a model name) into
+// descriptors comparable with a database's.
+
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "db/database.h"
+#include "db/search.h"
+#include "reeb/pipeline.h"
+
+namespace topomatch {
+
+/// Pipeline options that reproduce `params` (mrg_params of the result equals
+/// params; other options at their defaults, keep_parts off). Throws
+/// DatabaseError if no options do.
+PipelineOptions pipeline_options_for(const MrgParams& params);
+
+/// The query for `text` against `entries` of a database built with `params`:
+/// - an existing file: an MRG file (.tmrg, .json or by content; MRG descriptor
+///   only, its params must equal the database's) or a mesh, whose MRG or D2 is
+///   built on the fly with the database's parameters;
+/// - otherwise the name of a model in `entries`.
+/// `*label` (if given) receives the file path or "name (path)". Throws
+/// InputError if the text is neither, if a name is ambiguous (naming the
+/// paths), or if the file cannot be used.
+Query resolve_query(const std::string& text, std::span<const Entry> entries, Descriptor descriptor,
+                    const DatabaseParams& params, std::string* label = nullptr);
+
+}  // namespace topomatch
