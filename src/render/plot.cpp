@@ -224,7 +224,7 @@ PlotArea pr_plot_area(const PrOptions& options) {
   const double font = options.font_size;
   PlotArea a;
   a.x0 = std::round(font * 4.2);
-  a.x1 = options.width - std::round(font * 1.5);
+  a.x1 = options.width - std::round(font * 2.0);
   a.y0 = std::round(options.title.empty() ? font * 1.2 : font * 3.0);
   a.y1 = options.height - std::round(font * 3.4);
   if (a.x1 - a.x0 < 40 || a.y1 - a.y0 < 40) {

@@ -198,7 +198,7 @@ GraphView graph_view(const Mrg& mrg, const TriMesh& mesh, std::uint32_t level) {
   const std::uint32_t finest_begin = mrg.level_begin(finest);
   const std::uint32_t finest_count = mrg.level_end(finest) - finest_begin;
   if (mrg.part_offsets.size() != finest_count + 1 || mrg.part_offsets.back() != mrg.part_triangles.size() ||
-      mrg.vertex_mu_n.size() != mesh.vertex_count()) {
+      mrg.vertex_mu_n.size() != mesh.vertex_count() || mrg.level_offsets.back() != mrg.nodes.size()) {
     throw InputError("render mrg: the MRG's parts do not fit the mesh");
   }
   const std::uint32_t begin = mrg.level_begin(level);
@@ -209,8 +209,15 @@ GraphView graph_view(const Mrg& mrg, const TriMesh& mesh, std::uint32_t level) {
   members.reserve(mrg.part_triangles.size());
   for (std::uint32_t k = 0; k < finest_count; ++k) {
     std::uint32_t id = finest_begin + k;
-    while (mrg.nodes[id].level > level) id = mrg.nodes[id].parent.index();
-    if (id < begin || id >= begin + count) throw InputError("render mrg: a node's ancestors skip a level");
+    while (mrg.nodes[id].level > level) {
+      const NodeId parent = mrg.nodes[id].parent;
+      if (!parent.valid() || parent.index() >= mrg.nodes.size() ||
+          mrg.nodes[parent.index()].level + 1 != mrg.nodes[id].level) {
+        throw InputError("render mrg: a node's parent is missing or not one level up");
+      }
+      id = static_cast<std::uint32_t>(parent.index());
+    }
+    if (id < begin || id >= begin + count) throw InputError("render mrg: a node's ancestor is outside its level");
     for (std::uint32_t j = mrg.part_offsets[k]; j < mrg.part_offsets[k + 1]; ++j) {
       if (mrg.part_triangles[j] >= mesh.triangle_count()) {
         throw InputError("render mrg: a part names a triangle the mesh does not have");
@@ -249,8 +256,8 @@ GraphView graph_view(const Mrg& mrg, const TriMesh& mesh, std::uint32_t level) {
     view.node_positions[i] = weight[i] > 0 ? weighted[i] * (1.0 / weight[i]) : Vec3{0, 0, 0};
   }
   for (const REdge& e : mrg.edges) {
-    const std::uint32_t a = e.lower.index(), b = e.upper.index();
-    if (a >= begin && a < begin + count && b >= begin && b < begin + count) view.edges.emplace_back(a - begin, b - begin);
+    const std::size_t a = e.lower.index(), b = e.upper.index();
+    if (a >= begin && a < begin + count && b >= begin && b < begin + count) view.edges.emplace_back(static_cast<std::uint32_t>(a - begin), static_cast<std::uint32_t>(b - begin));
   }
   return view;
 }
@@ -285,13 +292,16 @@ std::vector<std::uint32_t> graph_node_colors(const TriMesh& mesh, const GraphVie
   for (const auto& [a, b] : adjacent) {
     if (a != b && b < n) lower[b].push_back(a);
   }
+  // Greedy, but each node starts its search at its own index (mod a cycle of
+  // colours) so that a picture uses many tints, not just two or three.
+  constexpr std::uint32_t cycle = 12;
   std::vector<std::uint32_t> color(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    std::vector<bool> used(lower[i].size() + 1, false);
-    for (std::uint32_t j : lower[i]) {
-      if (color[j] < used.size()) used[color[j]] = true;
-    }
-    color[i] = static_cast<std::uint32_t>(std::find(used.begin(), used.end(), false) - used.begin());
+    std::vector<std::uint32_t> taken;
+    for (std::uint32_t j : lower[i]) taken.push_back(color[j]);
+    std::uint32_t c = static_cast<std::uint32_t>(i % cycle);
+    while (std::find(taken.begin(), taken.end(), c) != taken.end()) ++c;
+    color[i] = c;
   }
   return color;
 }
@@ -321,8 +331,9 @@ Image render_graph(const TriMesh& mesh, const GraphView& graph, const RenderOpti
   cairo_t* cr = canvas.cr.get();
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   // R-edges: a white halo under a dark line keeps them visible on any tint.
+  const double edge_width = std::max(1.5, options.line_width * 1.25);
   for (int pass = 0; pass < 2; ++pass) {
-    cairo_set_line_width(cr, options.line_width * (pass == 0 ? 2.6 : 1.0));
+    cairo_set_line_width(cr, pass == 0 ? edge_width + 2.0 : edge_width);
     set_color(cr, pass == 0 ? Color{1, 1, 1} : Color{0.08, 0.08, 0.08});
     for (const auto& [a, b] : graph.edges) {
       const auto pa = cam.project(graph.node_positions[a]);

@@ -102,7 +102,8 @@ Image render_graph(const TriMesh& mesh, const GraphView& graph, const RenderOpti
 
 /// Colour number (for palette_color) of every node of `graph`: a greedy
 /// colouring in node order over T-set adjacency (triangles sharing an edge)
-/// and R-edges, so neighbouring T-sets get different colours.
+/// and R-edges, so neighbouring T-sets get different colours; node i tries
+/// colour i mod 12 first, so that many tints are used.
 std::vector<std::uint32_t> graph_node_colors(const TriMesh& mesh, const GraphView& graph);
 
 /// Two meshes side by side, each fitted to its half of the picture
