@@ -300,7 +300,7 @@ TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& l
 
 TriMesh make_genus_surface(unsigned genus, unsigned resolution, double tube_radius) {
   if (genus < 1 || genus > 3) throw InputError("genus surface: genus must be 1, 2 or 3");
-  if (resolution < 16 || resolution > 512) throw InputError("genus surface: resolution must be in [16, 512]");
+  if (resolution < 16 || resolution > 256) throw InputError("genus surface: resolution must be in [16, 256]");
   if (!(tube_radius >= 0.15 && tube_radius <= 0.5)) throw InputError("genus surface: tube radius must be in [0.15, 0.5]");
   const double major = 1.0, blend = 0.2 * tube_radius;
   std::vector<Vec3> centres;
@@ -351,7 +351,7 @@ TriMesh make_limbs(unsigned k, const LimbOptions& options) {
     throw InputError("limbs: length_scale must be empty or have one factor per limb");
   for (double s : options.length_scale)
     if (!(s > 0 && s <= 4)) throw InputError("limbs: length factors must be in (0, 4]");
-  if (options.resolution < 8 || options.resolution > 512) throw InputError("limbs: resolution must be in [8, 512]");
+  if (options.resolution < 8 || options.resolution > 160) throw InputError("limbs: resolution must be in [8, 160]");
   std::vector<Vec3> tips;
   double reach = 1.0;
   for (unsigned i = 0; i < k; ++i) {

@@ -64,7 +64,7 @@ inline constexpr unsigned kImplicitRelaxIterations = 4;
 /// neighbouring tubes meet, joined by a smooth union and meshed by
 /// mesh_implicit (kImplicitRelaxIterations) with cell = 2.0 * (1 + tube_radius) / resolution (so
 /// `resolution` is the number of cells across one torus). Centred at the origin.
-/// Throws InputError unless 1 <= genus <= 3, 16 <= resolution <= 512 and
+/// Throws InputError unless 1 <= genus <= 3, 16 <= resolution <= 256 and
 /// 0.15 <= tube_radius <= 0.5.
 TriMesh make_genus_surface(unsigned genus, unsigned resolution, double tube_radius = 0.35);
 
@@ -85,9 +85,10 @@ struct LimbOptions {
 /// +-z; 7 a pentagonal bipyramid; 8 the cube corners. Smooth union meshed by
 /// mesh_implicit (kImplicitRelaxIterations). Limbs thick enough to touch each
 /// other would merge and change the genus: keep limb_radius well below the gap. Genus 0, one component. Throws InputError if k > 8,
-/// limb_length <= 0, limb_radius not in (0.05, 1), blend < 0,
+/// limb_length <= 0, limb_radius not in (0.05, 1), blend not in [0, 1],
 /// length_scale has a size other than 0 or k or a factor not in (0, 4],
-/// or resolution is not in [8, 512].
+/// resolution is not in [8, 160], or the grid would exceed 2^26 points (very
+/// long limbs at a high resolution).
 TriMesh make_limbs(unsigned k, const LimbOptions& options = {});
 
 /// The unit directions make_limbs uses for k limbs (size k). Throws InputError if k > 8.

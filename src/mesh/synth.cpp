@@ -82,7 +82,7 @@ SynthShape make_shape(std::size_t cls, Rng& rng, double detail) {
       s.genus = static_cast<int>(cls) - 1;
       s.class_name = "genus" + std::to_string(s.genus);
       double tube = rng.uniform(0.28, 0.42);
-      s.mesh = make_genus_surface(static_cast<unsigned>(s.genus), scaled(rng.uniform(s.genus == 2 ? 20 : 16, s.genus == 2 ? 28 : 22), detail, 16, 512), tube);
+      s.mesh = make_genus_surface(static_cast<unsigned>(s.genus), scaled(rng.uniform(s.genus == 2 ? 20 : 16, s.genus == 2 ? 28 : 22), detail, 16, 256), tube);
       break;
     }
     default: {
@@ -93,7 +93,7 @@ SynthShape make_shape(std::size_t cls, Rng& rng, double detail) {
       o.limb_radius = rng.uniform(0.22, 0.35);
       o.blend = rng.uniform(0.1, 0.2);
       for (unsigned i = 0; i < s.limbs; ++i) o.length_scale.push_back(rng.uniform(0.8, 1.25));
-      o.resolution = scaled(rng.uniform(16, 22), detail, 12, 512);
+      o.resolution = scaled(rng.uniform(16, 22), detail, 12, 160);
       s.mesh = make_limbs(s.limbs, o);
     }
   }

@@ -141,6 +141,7 @@ TEST(Generate, GenusSurfacesHaveEulerCharacteristic) {
     }
   EXPECT_THROW(make_genus_surface(4, 32), InputError);
   EXPECT_THROW(make_genus_surface(1, 8), InputError);
+  EXPECT_THROW(make_genus_surface(1, 257), InputError);
 }
 
 TEST(Generate, GenusSurfaceIsDeterministicAndRefines) {
@@ -178,6 +179,9 @@ TEST(Generate, LimbLengthScaleIsPerLimb) {
   o.length_scale = {1.0};
   EXPECT_THROW(make_limbs(2, o), InputError);
   EXPECT_THROW(make_limbs(9), InputError);
+  LimbOptions fine;
+  fine.resolution = 161;
+  EXPECT_THROW(make_limbs(2, fine), InputError);
 }
 
 TEST(Generate, LimbDirectionsAreUnitAndDistinct) {
