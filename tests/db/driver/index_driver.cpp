@@ -1,5 +1,5 @@
-// db_index_driver DB DELAY_MS FILE...: index FILEs into DB with the default
-// options, sleeping DELAY_MS after each commit so that a test can kill it
+// db_index_driver DB DELAY_MS FILE...: index FILEs into DB with the options
+// of the tests, sleeping DELAY_MS after each commit so that a test can kill it
 // mid-run. Exit 0 on success, 1 if a file failed, 2 on error.
 
 #include <chrono>
@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   }
   try {
     IndexOptions options;
-    options.d2.pairs = 1u << 14;
+    options.d2.pairs = 1u << 14;  // the options of tests/db/test_index.cpp
+    options.pipeline.resample_factor = 1.0;
     std::vector<std::filesystem::path> inputs(argv + 3, argv + argc);
     auto files = collect_model_files(inputs);
     Database db = Database::open_for_writing(argv[1], database_params(options), false);
