@@ -80,6 +80,34 @@ TEST(MatchFigures, Figure10WithoutTheLabelN2WouldWin) {
   EXPECT_EQ(res.pairs[pm1].s_nodes, std::vector<NodeId>{s.fine(1)});
 }
 
+// Figure 10 again, but the label that tells the branches apart comes from
+// matches made before the branches entered NLIST: the lower part (a0, a1)
+// is heavy, so its nodes match while the upper coarse node is still waiting.
+// Their labels rise to m1 and m4 (n1 and n4) but not to m2 (n2), reached
+// only by an up-then-down path. If labels were given only to nodes already
+// in NLIST, m1 would see the same MLIST as n2 and match it (closer area).
+TEST(MatchFigures, Figure10LabelsReachNodesNotYetInNlist) {
+  // Fine indices: 0 a0 (r0), 1 a1 (r1), 2 m1 (r2), 3 m4 (r3), 4 m2 (r2).
+  FineGraph gr{3, {{0, 0.3, 0.3}, {1, 0.5, 0.5}, {2, 0.06, 0.06}, {3, 0.1, 0.1}, {2, 0.04, 0.04}},
+               {{0, 1}, {1, 2}, {2, 3}, {3, 4}}};
+  FineGraph gs{3, {{0, 0.3, 0.3}, {1, 0.5, 0.5}, {2, 0.045, 0.045}, {3, 0.1, 0.1}, {2, 0.055, 0.055}},
+               {{0, 1}, {1, 2}, {2, 3}, {3, 4}}};
+  auto r = build_mrg_from_fine(gr), s = build_mrg_from_fine(gs);
+  const MatchResult res = match(r.mrg, s.mrg);
+  EXPECT_EQ(testing::check_match(r.mrg, s.mrg, res, 0.5), "");
+  // The lower finest nodes match before the upper coarse node.
+  const int lower = pair_of_r(res, r.fine(1)), upper = pair_of_r(res, r.at(1, 2));
+  ASSERT_GE(lower, 0);
+  ASSERT_GE(upper, 0);
+  EXPECT_LT(lower, upper);
+  const int pm1 = pair_of_r(res, r.fine(2));
+  ASSERT_GE(pm1, 0);
+  EXPECT_EQ(res.pairs[pm1].s_nodes, std::vector<NodeId>{s.fine(2)}) << "m1 must match n1, not n2";
+  const int pm2 = pair_of_r(res, r.fine(4));
+  ASSERT_GE(pm2, 0);
+  EXPECT_EQ(res.pairs[pm2].s_nodes, std::vector<NodeId>{s.fine(4)});
+}
+
 // Figure 11: R has m0 (range 0) and m1 (range 1); S splits m1 at the region
 // boundary into n1 and n2, both adjacent to n0. m1 matches {n1, n2}.
 struct Figure11 {
