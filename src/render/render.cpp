@@ -398,7 +398,14 @@ Image render_correspondence(const TriMesh& mesh_a, const std::vector<std::int32_
   return image_from_surface(canvas.surface.get());
 }
 
-Image render_sheet(const SheetEntry& query, const std::vector<SheetEntry>& results, const SheetOptions& options) {
+namespace {
+
+struct SheetLayout {
+  int thumb = 0, pad = 0, caption_h = 0, header_h = 0, title_h = 0, cols = 1, rows = 1;
+  int cell_w = 0, cell_h = 0, grid_x = 0, width = 0, height = 0;
+};
+
+SheetLayout sheet_layout(std::size_t result_count, const SheetOptions& options) {
   if (options.columns < 1) throw InputError("render sheet: columns must be at least 1");
   if (options.thumbnail_size < 16 || options.thumbnail_size > 2048) {
     throw InputError(fmt::format("render sheet: thumbnail size must be between 16 and 2048 (got {})",
@@ -408,17 +415,35 @@ Image render_sheet(const SheetEntry& query, const std::vector<SheetEntry>& resul
     throw InputError("render sheet: caption lines must be between 0 and 8");
   }
   const double font = options.view.font_size;
-  const int thumb = options.thumbnail_size;
-  const int pad = std::max(8, thumb / 16);
-  const int caption_h = static_cast<int>(std::ceil(options.caption_lines * font * 1.3 + font * 0.5));
-  const int header_h = static_cast<int>(std::ceil(font * 1.8));
-  const int title_h = options.title.empty() ? 0 : static_cast<int>(std::ceil(font * 2.4));
-  const int cols = std::min<int>(options.columns, std::max<int>(1, static_cast<int>(results.size())));
-  const int rows = std::max<int>(1, (static_cast<int>(results.size()) + cols - 1) / cols);
-  const int cell_w = thumb + pad, cell_h = thumb + caption_h + pad;
-  const int grid_x = pad + thumb + 3 * pad;
-  const int width = grid_x + cols * cell_w;
-  const int height = title_h + header_h + rows * cell_h + pad;
+  SheetLayout l;
+  l.thumb = options.thumbnail_size;
+  l.pad = std::max(8, l.thumb / 16);
+  l.caption_h = static_cast<int>(std::ceil(options.caption_lines * font * 1.3 + font * 0.5));
+  l.header_h = static_cast<int>(std::ceil(font * 1.8));
+  l.title_h = options.title.empty() ? 0 : static_cast<int>(std::ceil(font * 2.4));
+  const int n = static_cast<int>(std::min<std::size_t>(result_count, 100000));
+  l.cols = std::min(options.columns, std::max(1, n));
+  l.rows = std::max(1, (n + l.cols - 1) / l.cols);
+  l.cell_w = l.thumb + l.pad;
+  l.cell_h = l.thumb + l.caption_h + l.pad;
+  l.grid_x = l.pad + l.thumb + 3 * l.pad;
+  l.width = l.grid_x + l.cols * l.cell_w;
+  l.height = l.title_h + l.header_h + l.rows * l.cell_h + l.pad;
+  return l;
+}
+
+}  // namespace
+
+std::pair<int, int> sheet_size(std::size_t result_count, const SheetOptions& options) {
+  const SheetLayout l = sheet_layout(result_count, options);
+  return {l.width, l.height};
+}
+
+Image render_sheet(const SheetEntry& query, const std::vector<SheetEntry>& results, const SheetOptions& options) {
+  const SheetLayout l = sheet_layout(results.size(), options);
+  const double font = options.view.font_size;
+  const int thumb = l.thumb, pad = l.pad, cols = l.cols, cell_w = l.cell_w, cell_h = l.cell_h, grid_x = l.grid_x;
+  const int width = l.width, height = l.height, title_h = l.title_h, header_h = l.header_h;
   Canvas canvas = make_canvas(width, height, options.view.background, "render sheet");
   cairo_t* cr = canvas.cr.get();
 

@@ -130,6 +130,11 @@ struct SheetOptions {
   RenderOptions view;       ///< view, lighting, fonts; its width/height are ignored
 };
 
+/// Width and height in pixels of the sheet render_sheet draws for
+/// `result_count` results (for fitting a sheet to a size). Same throws as
+/// render_sheet for bad options.
+std::pair<int, int> sheet_size(std::size_t result_count, const SheetOptions& options);
+
 /// A search result sheet (paper Figure 14): the query (key) on the left,
 /// the results in rank order in a grid to its right, each with its caption
 /// (e.g. name and similarity) under it. Throws InputError on an empty mesh,
