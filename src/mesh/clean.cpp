@@ -19,12 +19,19 @@ struct PositionKey {
   bool operator==(const PositionKey&) const = default;
 };
 
+// splitmix64 finaliser: float-derived doubles have ~29 zero low bits, so the
+// components must be mixed thoroughly before bucketing.
+std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
 struct PositionHash {
   std::size_t operator()(const PositionKey& k) const {
-    std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
-    h ^= (k.y + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2));
-    h ^= (k.z + 0x94D049BB133111EBull + (h << 6) + (h >> 2));
-    return static_cast<std::size_t>(h ^ (h >> 31));
+    return static_cast<std::size_t>(mix(mix(mix(k.x) ^ k.y) ^ k.z));
   }
 };
 
@@ -33,9 +40,7 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v == 0 ? 0.0 
 using TriangleKey = std::array<std::uint32_t, 3>;
 struct TriangleHash {
   std::size_t operator()(const TriangleKey& k) const {
-    std::uint64_t h = (std::uint64_t{k[0]} << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
-    h ^= (std::uint64_t{k[2]} + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2));
-    return static_cast<std::size_t>(h ^ (h >> 29));
+    return static_cast<std::size_t>(mix((std::uint64_t{k[0]} << 32 | k[1]) ^ mix(k[2])));
   }
 };
 
