@@ -107,10 +107,14 @@ TEST(RenderExamples, WriteOneOfEachKind) {
     parts[t] = g.node_ranges[n] == 3 && g.node_positions[n][0] < -0.5 ? -1 : n;
   }
   TriMesh turned = make_limbs(5, lo);
-  for (Vec3& p : turned.positions) p = Vec3{p[0] * 0.9, p[1], p[2]};
+  // Turned by 70 degrees about y and bent: the colours follow the triangles.
+  for (Vec3& p : turned.positions) {
+    const double c = std::cos(1.2), s = std::sin(1.2);
+    p = Vec3{c * p[0] + s * p[2], p[1] + 0.15 * p[0] * p[0], -s * p[0] + c * p[2]};
+  }
   o.width = 720;
   o.height = 340;
-  write_png(dir / "parts.png", render_correspondence(star, parts, turned, parts, o, "A: five limbs", "B: squeezed copy"));
+  write_png(dir / "parts.png", render_correspondence(star, parts, turned, parts, o, "A: five limbs", "B: turned and bent copy"));
 
   SheetOptions s;
   s.thumbnail_size = 150;
