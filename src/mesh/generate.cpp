@@ -282,8 +282,11 @@ TriMesh mesh_implicit(const std::function<double(const Vec3&)>& f, const Vec3& l
           } else {
             // Quad ik, il, jl, jk; split along its shorter diagonal (both lie inside the tet).
             Edge ik{in[0], out[0]}, il{in[0], out[1]}, jl{in[1], out[1]}, jk{in[1], out[0]};
-            double d1 = distance(mesh.positions[vertex_on(ik.a, ik.b)], mesh.positions[vertex_on(jl.a, jl.b)]);
-            double d2 = distance(mesh.positions[vertex_on(il.a, il.b)], mesh.positions[vertex_on(jk.a, jk.b)]);
+            // Create the four vertices first: vertex_on may grow mesh.positions.
+            const std::uint32_t vik = vertex_on(ik.a, ik.b), vjl = vertex_on(jl.a, jl.b);
+            const std::uint32_t vil = vertex_on(il.a, il.b), vjk = vertex_on(jk.a, jk.b);
+            double d1 = distance(mesh.positions[vik], mesh.positions[vjl]);
+            double d2 = distance(mesh.positions[vil], mesh.positions[vjk]);
             if (d1 <= d2) {
               emit({ik, il, jl}, outward);
               emit({ik, jl, jk}, outward);
