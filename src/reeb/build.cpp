@@ -22,7 +22,11 @@ class EdgeMap {
 public:
   explicit EdgeMap(std::size_t max_keys) {
     std::size_t cap = 16;
-    while (cap < 2 * max_keys + 16) cap *= 2;
+    shift_ = 60;
+    while (cap < 2 * max_keys + 16) {
+      cap *= 2;
+      --shift_;
+    }
     keys_.assign(cap, empty_key);
     values_.assign(cap, none);
     mask_ = cap - 1;
@@ -35,7 +39,7 @@ public:
 
   // The value slot of `k`, inserting it (with value `none`) if absent.
   std::uint32_t& slot(std::uint64_t k) {
-    std::size_t i = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ULL) >> 20) & mask_;
+    std::size_t i = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ULL) >> shift_);  // Fibonacci hashing
     while (keys_[i] != k && keys_[i] != empty_key) i = (i + 1) & mask_;
     keys_[i] = k;
     return values_[i];
@@ -46,6 +50,7 @@ private:
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> values_;
   std::size_t mask_ = 0;
+  int shift_ = 60;
 };
 
 // Union-find with path halving; the smaller index becomes the root, so the

@@ -293,7 +293,12 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
   const std::size_t body = bytes.size() - 4;
   if (body < mrg_magic.size() + 8) r.fail("truncated header");
   Reader trailer(bytes.subspan(body), what);
-  if (trailer.u32("checksum") != crc32_of(bytes.first(body))) r.fail("checksum mismatch (file corrupt or truncated)");
+  const std::uint32_t stored_crc = trailer.u32("checksum");
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // let the fuzzer reach the parser behind the checksum
+  if (stored_crc != crc32_of(bytes.first(body))) r.fail("checksum mismatch (file corrupt or truncated)");
+#else
+  (void)stored_crc;
+#endif
 
   Reader in(bytes.first(body), what);
   for (std::size_t i = 0; i < mrg_magic.size(); ++i) in.u8("magic");
