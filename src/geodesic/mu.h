@@ -39,7 +39,7 @@ struct MuResult {
 /// zero area) gets mu_n = 0. Every value is finite and mu_n is in [0, 1].
 ///
 /// Runs the per-base searches in parallel with oneTBB; the result is the same
-/// bit for bit for any thread count. Memory: the graph, ~(13 + 9 * 2p) bytes
+/// bit for bit for any thread count. Memory: the graph, ~(13 p + 18 p) bytes
 /// per vertex for p threads, and the result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or
 /// coordinate is invalid, an extra edge is invalid (build_geodesic_graph) or
