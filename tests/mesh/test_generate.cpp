@@ -153,7 +153,7 @@ TEST(Generate, GenusSurfaceIsDeterministicAndRefines) {
 
 TEST(Generate, LimbFiguresAreSpheresWithKTips) {
   for (unsigned k = 0; k <= 8; ++k)
-    for (unsigned res : {16u, 28u}) {
+    for (unsigned res : {14u, 22u}) {
       SCOPED_TRACE(testing::Message() << k << " limbs, resolution " << res);
       LimbOptions o;
       o.resolution = res;

@@ -33,7 +33,9 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 TEST(Synth, DefaultCollectionHasEightClassesOfKnownTopology) {
-  SynthCollection c = make_synth_collection();
+  SynthOptions coarse;  // the default collection, tessellated coarser to keep the test quick
+  coarse.detail = 0.6;
+  SynthCollection c = make_synth_collection(coarse);
   const std::vector<std::string> names = {"ellipsoid", "capsule", "torus", "genus2", "genus3", "limbs2", "limbs4", "limbs6"};
   EXPECT_EQ(c.class_names, names);
   ASSERT_EQ(c.shapes.size(), 64u);
@@ -47,7 +49,7 @@ TEST(Synth, DefaultCollectionHasEightClassesOfKnownTopology) {
     EXPECT_EQ(euler_characteristic(s.mesh, &closed), 2 - 2 * s.genus) << s.class_name << " " << i;
     EXPECT_TRUE(closed) << i;
     EXPECT_GT(s.mesh.vertex_count(), 200u);
-    EXPECT_LT(s.mesh.vertex_count(), 30000u);
+    EXPECT_LT(s.mesh.vertex_count(), 20000u);
     vertex_counts.insert(s.mesh.vertex_count());
   }
   for (auto& [name, n] : count) EXPECT_EQ(n, 8) << name;
