@@ -5,11 +5,13 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <iostream>
 #include <optional>
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "common/error.h"
 #include "db/matrix.h"
 #include "match/match.h"
 
