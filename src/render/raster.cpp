@@ -10,6 +10,14 @@
 
 #include "common/error.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa and fontconfig (under cairo) keep a few kilobytes of process-wide state
+// for good; LeakSanitizer would report it at exit of every program that draws.
+extern "C" __attribute__((used, visibility("default"))) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\nleak:libfontconfig.so\n";
+}
+#endif
+
 namespace topomatch {
 
 namespace {
@@ -24,7 +32,9 @@ std::mutex& gl_mutex() {
 struct ContextGuard {
   OSMesaContext ctx = nullptr;
   ~ContextGuard() {
-    if (ctx) OSMesaDestroyContext(ctx);
+    if (!ctx) return;
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release the framebuffer before the context
+    OSMesaDestroyContext(ctx);
   }
 };
 
