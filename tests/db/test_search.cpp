@@ -116,22 +116,25 @@ TEST(Search, PrunedEqualsExhaustiveForSeveralKAndQueries) {
         q = query_of(entries[qi]);
       }
       const auto ranking = brute_force(q, entries, entries.size());
+      SearchOptions exhaustive;
+      exhaustive.k = entries.size();
+      exhaustive.prune = false;
+      SearchResult full = search(q, entries, Descriptor::mrg, exhaustive);
+      EXPECT_EQ(full.comparisons, entries.size());
+      ASSERT_EQ(full.hits.size(), ranking.size());
+      for (std::size_t r = 0; r < ranking.size(); ++r) {
+        EXPECT_EQ(entries[full.hits[r].entry].name, ranking[r].second) << "rank " << r;
+        EXPECT_EQ(full.hits[r].similarity, ranking[r].first);
+      }
       for (std::size_t k : {1u, 3u, 10u, 200u}) {
         SearchOptions so;
         so.k = k;
         SearchResult pruned = search(q, entries, Descriptor::mrg, so);
-        so.prune = false;
-        SearchResult full = search(q, entries, Descriptor::mrg, so);
-        auto expected = ranking;
-        expected.resize(std::min(k, ranking.size()));
-        ASSERT_EQ(pruned.hits.size(), expected.size());
-        ASSERT_EQ(full.hits.size(), expected.size());
-        for (std::size_t r = 0; r < expected.size(); ++r) {
-          EXPECT_EQ(entries[pruned.hits[r].entry].name, expected[r].second) << "k " << k << " rank " << r;
-          EXPECT_EQ(pruned.hits[r].similarity, expected[r].first);
-          EXPECT_EQ(entries[full.hits[r].entry].name, expected[r].second);
+        ASSERT_EQ(pruned.hits.size(), std::min(k, ranking.size()));
+        for (std::size_t r = 0; r < pruned.hits.size(); ++r) {
+          EXPECT_EQ(entries[pruned.hits[r].entry].name, ranking[r].second) << "k " << k << " rank " << r;
+          EXPECT_EQ(pruned.hits[r].similarity, ranking[r].first);
         }
-        EXPECT_EQ(full.comparisons, entries.size());
         EXPECT_EQ(pruned.comparisons + pruned.saved, entries.size());
         if (!outside && k == 1) {
           EXPECT_EQ(entries[pruned.hits[0].entry].name, entries[qi].name);
