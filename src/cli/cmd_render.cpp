@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/commands.h"
@@ -39,7 +40,7 @@ namespace fs = std::filesystem;
 /// Options every kind shares.
 struct Common {
   std::string output;
-  int width = 0, height = 0;  // 0: the kind's default
+  std::optional<int> width, height;  // unset: the kind's default
   double yaw = 30, pitch = 20;
   bool principal_axes = true;
   double font_size = 0;       // 0: the kind's default
@@ -61,8 +62,8 @@ void add_view(CLI::App* cmd, Common& c) {
 
 RenderOptions view_options(const Common& c, int default_w, int default_h) {
   RenderOptions o;
-  o.width = c.width ? c.width : default_w;
-  o.height = c.height ? c.height : default_h;
+  o.width = c.width.value_or(default_w);
+  o.height = c.height.value_or(default_h);
   o.yaw_degrees = c.yaw;
   o.pitch_degrees = c.pitch;
   o.principal_axes = c.principal_axes;
@@ -360,8 +361,8 @@ void add_render_command(CLI::App& app, Registry& registry) {
     (*actions)[cmd] = [args] {
       if (args->db.empty() == args->matrix.empty()) throw InputError("render matrix: give one of --db or --matrix");
       MatrixOptions o;
-      o.width = args->common.width ? args->common.width : o.width;
-      o.height = args->common.height ? args->common.height : o.height;
+      o.width = args->common.width.value_or(o.width);
+      o.height = args->common.height.value_or(o.height);
       if (args->common.font_size > 0) o.font_size = args->common.font_size;
       o.floor = args->floor;
       o.title = args->title;
@@ -425,8 +426,8 @@ void add_render_command(CLI::App& app, Registry& registry) {
     add_common(cmd, args->common);
     (*actions)[cmd] = [args] {
       PrOptions o;
-      o.width = args->common.width ? args->common.width : o.width;
-      o.height = args->common.height ? args->common.height : o.height;
+      o.width = args->common.width.value_or(o.width);
+      o.height = args->common.height.value_or(o.height);
       if (args->common.font_size > 0) o.font_size = args->common.font_size;
       o.title = args->title;
       check_image_size(o.width, o.height, "render pr");
