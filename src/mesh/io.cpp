@@ -10,6 +10,11 @@
 #include <limits>
 #include <system_error>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -150,7 +155,7 @@ std::string first_line(std::string s) {
 
 }  // namespace
 
-TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
+TriMesh parse_with_assimp_in_process(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
   Assimp::Importer importer;
   // Triangulate only: no welding, no degenerate removal, no validation that
   // silently drops data; clean_mesh does the cleaning, with counts.
@@ -169,6 +174,102 @@ TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view ext
     // A scene without nodes: every mesh once, untransformed.
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) append_mesh(*scene, m, aiMatrix4x4(), mesh, name);
   }
+  return mesh;
+}
+
+
+namespace {
+
+bool write_all(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+template <class T>
+bool take(std::span<const char>& in, T* out, std::size_t count) {
+  const std::size_t bytes = sizeof(T) * count;
+  if (in.size() < bytes) return false;
+  std::memcpy(out, in.data(), bytes);
+  in = in.subspan(bytes);
+  return true;
+}
+
+}  // namespace
+
+// assimp's importers are only as robust as assimp: fuzzing found garbage that
+// makes some of them abort or corrupt memory. They run in a forked child, so
+// that a crash there becomes an InputError here; the child sends the mesh back
+// through a pipe: u8 status, then u64 counts and the arrays, or a message.
+TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
+  int fds[2];
+  if (::pipe(fds) != 0) return parse_with_assimp_in_process(bytes, extension, name);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return parse_with_assimp_in_process(bytes, extension, name);
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    bool ok = true;
+    try {
+      const TriMesh mesh = parse_with_assimp_in_process(bytes, extension, name);
+      const std::uint8_t status = 0;
+      const std::uint64_t counts[2] = {mesh.positions.size(), mesh.triangles.size()};
+      ok = write_all(fds[1], &status, 1) && write_all(fds[1], counts, sizeof counts) &&
+           write_all(fds[1], mesh.positions.data(), sizeof(Vec3) * mesh.positions.size()) &&
+           write_all(fds[1], mesh.triangles.data(), sizeof(Triangle) * mesh.triangles.size());
+    } catch (const std::exception& e) {
+      const std::uint8_t status = 1;
+      const std::string message = e.what();
+      const std::uint64_t size = message.size();
+      ok = write_all(fds[1], &status, 1) && write_all(fds[1], &size, sizeof size) &&
+           write_all(fds[1], message.data(), message.size());
+    }
+    ::close(fds[1]);
+    ::_exit(ok ? 0 : 1);
+  }
+  ::close(fds[1]);
+  std::vector<char> reply;
+  char buffer[1 << 16];
+  for (;;) {
+    ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    reply.insert(reply.end(), buffer, buffer + n);
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw_input_error(name, fmt::format("the assimp importer for .{} crashed on this file (signal {})", extension,
+                                        WTERMSIG(status)));
+  std::span<const char> in(reply);
+  std::uint8_t kind = 2;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !take(in, &kind, 1) || kind > 1)
+    throw_input_error(name, fmt::format("the assimp importer for .{} failed on this file", extension));
+  if (kind == 1) {
+    std::uint64_t size = 0;
+    if (!take(in, &size, 1) || size != in.size()) throw_input_error(name, "the assimp importer failed");
+    throw InputError(std::string(in.data(), in.size()));
+  }
+  std::uint64_t counts[2] = {0, 0};
+  if (!take(in, counts, 2)) throw_input_error(name, "the assimp importer returned a truncated mesh");
+  TriMesh mesh;
+  if (counts[0] > in.size() / sizeof(Vec3) || counts[1] > in.size() / sizeof(Triangle))
+    throw_input_error(name, "the assimp importer returned a truncated mesh");
+  mesh.positions.resize(counts[0]);
+  mesh.triangles.resize(counts[1]);
+  if (!take(in, mesh.positions.data(), counts[0]) || !take(in, mesh.triangles.data(), counts[1]) || !in.empty())
+    throw_input_error(name, "the assimp importer returned a truncated mesh");
   return mesh;
 }
 
