@@ -25,12 +25,6 @@ void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options) {
   cmd.add_flag("!--no-shortcuts", options.shortcut_edges, "Do not add short-cut edges (Figure 6)");
 }
 
-std::string model_name(const std::string& path) {
-  std::string name = std::filesystem::path(path).filename().string();
-  auto dot = name.find('.');
-  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
-}
-
 bool is_mrg_path(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".tmrg" || ext == ".json") return true;

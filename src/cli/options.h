@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/timer.h"
+#include "db/index.h"  // model_name
 #include "reeb/mrg.h"
 #include "reeb/pipeline.h"
 
@@ -18,9 +19,6 @@ namespace topomatch::cli {
 /// Adds --rnum, --base-radius, --no-resample, --resample-factor, --no-shortcuts,
 /// each defaulting to the paper's values held in `options`.
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
-
-/// A model's name: the file name without its extensions ("17.off.gz" -> "17").
-std::string model_name(const std::string& path);
 
 /// True if `path` names an MRG file (by extension .tmrg or .json, or by content).
 bool is_mrg_path(const std::string& path);
