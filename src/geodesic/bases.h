@@ -29,7 +29,13 @@ struct BaseSelection {
 /// Preconditions: vertex_areas and component have graph.vertex_count()
 /// entries; component is connected_components(graph).component and every
 /// entry indexes component_limit.
+///
+/// `scan_order` (empty, or a permutation of the vertices) replaces "lowest
+/// index" by "first in scan_order" and is the order area(b_i) is summed in.
+/// With the new_id array of permute_graph, the selection on the permuted
+/// graph is exactly the selection on the original one, renamed.
 BaseSelection select_bases(const GeodesicGraph& graph, std::span<const double> vertex_areas,
-                           std::span<const std::uint32_t> component, std::span<const std::uint64_t> component_limit);
+                           std::span<const std::uint32_t> component, std::span<const std::uint64_t> component_limit,
+                           std::span<const std::uint32_t> scan_order = {});
 
 }  // namespace topomatch

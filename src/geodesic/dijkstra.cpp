@@ -59,51 +59,75 @@ void Dijkstra::run(std::uint32_t source, std::uint64_t limit) {
   queued_[source] = 1;
   buckets_[0].push_back(source);
   pending_ = 1;
-  drain<false>(limit);
+  if (limit == kNoLimit)
+    drain<false, false>(limit);
+  else
+    drain<false, true>(limit);
 }
 
 void Dijkstra::propagate(std::uint64_t limit) {
   assert(!owner_.empty() || pending_ == 0);
-  drain<true>(limit);
+  if (limit == kNoLimit)
+    drain<true, false>(limit);
+  else
+    drain<true, true>(limit);
 }
 
-template <bool kOwners>
+template <bool kOwners, bool kLimit>
 void Dijkstra::drain(std::uint64_t limit) {
-  const std::uint32_t* offsets = graph_.offsets.data();
-  const std::uint32_t* targets = graph_.targets.data();
-  const std::uint32_t* lengths = graph_.lengths.data();
-  std::uint64_t* dist = dist_.data();
-  std::uint8_t* queued = queued_.data();
-  while (pending_ > 0) {
-    std::vector<std::uint32_t>& bucket = buckets_[current_ & mask_];
+  // Everything the inner loop touches lives in locals: the stores to the
+  // queued bytes (unsigned char may alias anything) would otherwise force
+  // members to be reloaded on every relaxation.
+  const std::uint32_t* const offsets = graph_.offsets.data();
+  const std::uint32_t* const targets = graph_.targets.data();
+  const std::uint32_t* const lengths = graph_.lengths.data();
+  std::uint64_t* const dist = dist_.data();
+  std::uint8_t* const queued = queued_.data();
+  std::uint32_t* const owner = owner_.data();
+  std::vector<std::uint32_t>* const buckets = buckets_.data();
+  std::vector<std::uint32_t>& reached = reached_;
+  const int shift = shift_;
+  const std::uint64_t mask = mask_;
+  std::uint64_t current = current_;
+  std::size_t pending = pending_;
+  while (pending > 0) {
+    std::vector<std::uint32_t>& bucket = buckets[current & mask];
     // Short edges can append to the bucket being drained: index, not iterators.
     for (std::size_t i = 0; i < bucket.size(); ++i) {
       const std::uint32_t u = bucket[i];
-      if (!queued[u] || (dist[u] >> shift_) != current_) continue;  // stale entry
+      if (!queued[u] || (dist[u] >> shift) != current) continue;  // stale entry
       queued[u] = 0;
       const std::uint64_t du = dist[u];
-      for (std::uint32_t e = offsets[u], end = offsets[u + 1]; e < end; ++e) {
-        const std::uint64_t nd = du + lengths[e];
-        if (nd >= limit) continue;
-        const std::uint32_t v = targets[e];
+      [[maybe_unused]] std::uint32_t owner_u = 0;
+      if constexpr (kOwners) owner_u = owner[u];
+      const std::uint32_t* target = targets + offsets[u];
+      const std::uint32_t* const target_end = targets + offsets[u + 1];
+      const std::uint32_t* length = lengths + offsets[u];
+      for (; target != target_end; ++target, ++length) {
+        const std::uint64_t nd = du + *length;
+        if constexpr (kLimit)
+          if (nd >= limit) continue;
+        const std::uint32_t v = *target;
         const std::uint64_t dv = dist[v];
         bool better = nd < dv;
-        if constexpr (kOwners) better = better || (nd == dv && owner_[u] < owner_[v]);
+        if constexpr (kOwners) better = better || (nd == dv && owner_u < owner[v]);
         if (!better) continue;
-        if (dv == kUnreached) reached_.push_back(v);
+        if (dv == kUnreached) reached.push_back(v);
         dist[v] = nd;
-        if constexpr (kOwners) owner_[v] = owner_[u];
-        const std::uint64_t nb = nd >> shift_;
-        if (queued[v] && (dv >> shift_) == nb) continue;  // its live entry is already there
+        if constexpr (kOwners) owner[v] = owner_u;
+        const std::uint64_t nb = nd >> shift;
+        if (queued[v] && (dv >> shift) == nb) continue;  // its live entry is already there
         queued[v] = 1;
-        buckets_[nb & mask_].push_back(v);
-        ++pending_;
+        buckets[nb & mask].push_back(v);
+        ++pending;
       }
     }
-    pending_ -= bucket.size();
+    pending -= bucket.size();
     bucket.clear();
-    ++current_;
+    ++current;
   }
+  current_ = current;
+  pending_ = pending;
 }
 
 std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source, std::uint64_t limit) {

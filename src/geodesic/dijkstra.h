@@ -53,6 +53,8 @@ public:
   void propagate(std::uint64_t limit = kNoLimit);
 
   std::uint64_t distance(std::uint32_t v) const { return dist_[v]; }
+  /// distance(v) for every vertex, as one array of vertex_count() entries.
+  std::span<const std::uint64_t> distances() const { return dist_; }
   /// Owner of v's label; meaningful only for reached vertices after propagate().
   std::uint32_t owner(std::uint32_t v) const { return owner_[v]; }
   /// Every vertex with a finite label, in order of first reach.
@@ -61,7 +63,7 @@ public:
   int bucket_shift() const { return shift_; }
 
 private:
-  template <bool kOwners>
+  template <bool kOwners, bool kLimit>
   void drain(std::uint64_t limit);
 
   const GeodesicGraph& graph_;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -143,6 +144,59 @@ Components connected_components(const GeodesicGraph& graph) {
     }
   }
   return c;
+}
+
+std::vector<std::uint32_t> locality_order(const GeodesicGraph& graph) {
+  const std::size_t n = graph.vertex_count();
+  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> new_id(n, unset);
+  std::vector<std::uint32_t> queue(n);  // old ids in new-id order
+  std::uint32_t head = 0, tail = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (new_id[s] != unset) continue;
+    new_id[s] = tail;
+    queue[tail++] = static_cast<std::uint32_t>(s);
+    while (head < tail) {
+      const std::uint32_t u = queue[head++];
+      for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
+        const std::uint32_t v = graph.targets[e];
+        if (new_id[v] == unset) {
+          new_id[v] = tail;
+          queue[tail++] = v;
+        }
+      }
+    }
+  }
+  return new_id;
+}
+
+GeodesicGraph permute_graph(const GeodesicGraph& graph, std::span<const std::uint32_t> new_id) {
+  const std::size_t n = graph.vertex_count();
+  assert(new_id.size() == n);
+  std::vector<std::uint32_t> old_id(n);
+  for (std::size_t v = 0; v < n; ++v) old_id[new_id[v]] = static_cast<std::uint32_t>(v);
+  GeodesicGraph g;
+  g.unit = graph.unit;
+  g.median_length = graph.median_length;
+  g.offsets.resize(n + 1);
+  g.targets.resize(graph.targets.size());
+  g.lengths.resize(graph.lengths.size());
+  g.offsets[0] = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> arcs;  // (new target, length) of one vertex
+  for (std::size_t w = 0; w < n; ++w) {
+    const std::uint32_t u = old_id[w];
+    const std::uint32_t begin = graph.offsets[u], end = graph.offsets[u + 1];
+    arcs.clear();
+    for (std::uint32_t e = begin; e < end; ++e) arcs.emplace_back(new_id[graph.targets[e]], graph.lengths[e]);
+    std::sort(arcs.begin(), arcs.end());
+    std::uint32_t out = g.offsets[w];
+    for (const auto& [t, len] : arcs) {
+      g.targets[out] = t;
+      g.lengths[out++] = len;
+    }
+    g.offsets[w + 1] = out;
+  }
+  return g;
 }
 
 }  // namespace topomatch

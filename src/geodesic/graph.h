@@ -50,4 +50,17 @@ struct Components {
 };
 Components connected_components(const GeodesicGraph& graph);
 
+/// A vertex order for cache locality: breadth-first, starting from the
+/// lowest-index unvisited vertex, neighbours in adjacency order. Returns
+/// new_id[v], a permutation of [0, V); each connected component gets one
+/// contiguous range of new ids, the ranges in order of the components'
+/// lowest vertex. Deterministic. Cost O(V + E).
+std::vector<std::uint32_t> locality_order(const GeodesicGraph& graph);
+
+/// The same graph with vertex v renamed new_id[v] (a permutation of
+/// [0, V)): the same edges and integer lengths, unit and median, so every
+/// graph distance d(u, v) becomes d'(new_id[u], new_id[v]) exactly.
+/// Adjacency lists are sorted by new target. Cost O(V + E log deg).
+GeodesicGraph permute_graph(const GeodesicGraph& graph, std::span<const std::uint32_t> new_id);
+
 }  // namespace topomatch

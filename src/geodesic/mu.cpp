@@ -21,12 +21,13 @@ namespace {
 // chunk in base order, then chunks in chunk order) never depends on threads.
 constexpr std::size_t kBasesPerChunk = 8;
 
-// One chunk's partial sums: dense values, plus the list of vertices touched,
+// One chunk's partial sums: dense values over the components its bases lie
+// in (each component is one contiguous range of the locality-ordered graph),
 // so merging and resetting cost what the searches reached, not V.
 struct ChunkSums {
   std::vector<double> sum;
-  std::vector<std::uint8_t> touched_flag;
-  std::vector<std::uint32_t> touched;
+  std::vector<std::uint8_t> component_touched;
+  std::vector<std::uint32_t> touched;  // components, in order of first touch
 };
 
 std::uint64_t radius_in_units(const GeodesicGraph& graph, double radius) {
@@ -35,52 +36,79 @@ std::uint64_t radius_in_units(const GeodesicGraph& graph, double radius) {
   return static_cast<std::uint64_t>(steps);
 }
 
-}  // namespace
-
-MuResult compute_mu(const TriMesh& mesh, std::span<const WeightedEdge> extra_edges, const MuOptions& options) {
-  if (mesh.vertex_count() == 0 || mesh.triangle_count() == 0)
-    throw InputError(fmt::format("mesh: empty ({} vertices, {} triangles): mu needs a surface", mesh.vertex_count(),
-                                 mesh.triangle_count()));
-  const GeodesicGraph graph = build_geodesic_graph(mesh, extra_edges);  // validates indices first
-  const std::vector<double> areas = vertex_areas(mesh);
-  return compute_mu(graph, areas, options);
-}
-
-MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_areas, const MuOptions& options) {
-  const std::size_t n = graph.vertex_count();
-  if (n == 0) throw InputError("mesh: empty (0 vertices): mu needs a surface");
-  if (vertex_areas.size() != n)
-    throw InputError(fmt::format("mu: {} vertex areas for {} vertices", vertex_areas.size(), n));
+void check_options(const MuOptions& options) {
   if (!(options.base_radius_factor > 0) || !std::isfinite(options.base_radius_factor))
     throw InputError(fmt::format("mu: base radius factor {} must be finite and > 0", options.base_radius_factor));
+}
 
-  MuResult result;
-  Components comps = connected_components(graph);
-  std::vector<double> component_area(comps.count, 0.0);
+// Components and their areas (summed in vertex order), checking every area.
+struct Prepared {
+  Components comps;
+  std::vector<double> component_area;
+};
+
+Prepared prepare(const GeodesicGraph& graph, std::span<const double> vertex_areas) {
+  const std::size_t n = graph.vertex_count();
+  Prepared p;
+  p.comps = connected_components(graph);
+  p.component_area.assign(p.comps.count, 0.0);
   for (std::size_t v = 0; v < n; ++v) {
     if (!(vertex_areas[v] >= 0) || !std::isfinite(vertex_areas[v]))
       throw InputError(fmt::format("mu: vertex {} has invalid area {}", v, vertex_areas[v]));
-    component_area[comps.component[v]] += vertex_areas[v];
+    p.component_area[p.comps.component[v]] += vertex_areas[v];
   }
+  return p;
+}
+
+// Everything after the checks, on `ordered` = permute_graph(original, new_id)
+// with new_id = locality_order(original). Distances are exact integers, so
+// they do not depend on the vertex names; bases are chosen in the original
+// vertex order (select_bases' scan_order) and every floating-point sum runs
+// in the same order as on the original graph: the result is bit-identical.
+MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_areas, Prepared prep,
+                std::span<const std::uint32_t> new_id, const MuOptions& options) {
+  const std::size_t n = ordered.vertex_count();
+  Components& comps = prep.comps;
+  const std::vector<double>& component_area = prep.component_area;
+  MuResult result;
   std::vector<std::uint64_t> limits(comps.count);
   result.component_radius.resize(comps.count);
   std::uint32_t largest = 0;
   for (std::uint32_t c = 0; c < comps.count; ++c) {
     result.component_radius[c] = std::sqrt(options.base_radius_factor * component_area[c]);
-    limits[c] = radius_in_units(graph, result.component_radius[c]);
+    limits[c] = radius_in_units(ordered, result.component_radius[c]);
     if (component_area[c] > component_area[largest]) largest = c;
   }
   result.radius = result.component_radius[largest];
   result.components = comps.count;
+
+  // Component c is the range [begin[c], begin[c + 1]) of new ids (locality_order).
+  std::vector<std::uint32_t> begin(comps.count + 1, 0);
+  std::vector<std::uint32_t> ordered_component(n);
+  std::vector<double> ordered_areas(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    ++begin[comps.component[v] + 1];
+    ordered_component[new_id[v]] = comps.component[v];
+    ordered_areas[new_id[v]] = vertex_areas[v];
+  }
+  for (std::uint32_t c = 0; c < comps.count; ++c) begin[c + 1] += begin[c];
+  std::vector<std::uint32_t> ordered_bases;
   {
-    BaseSelection sel = select_bases(graph, vertex_areas, comps.component, limits);
-    result.bases = std::move(sel.bases);
+    BaseSelection sel = select_bases(ordered, ordered_areas, ordered_component, limits, new_id);
+    ordered_bases = std::move(sel.bases);
     result.base_areas = std::move(sel.base_areas);
+  }
+  std::vector<double>().swap(ordered_areas);
+  {
+    std::vector<std::uint32_t> old_id(n);
+    for (std::size_t v = 0; v < n; ++v) old_id[new_id[v]] = static_cast<std::uint32_t>(v);
+    result.bases.resize(ordered_bases.size());
+    for (std::size_t i = 0; i < ordered_bases.size(); ++i) result.bases[i] = old_id[ordered_bases[i]];
   }
 
   // Bases of zero area add exactly +0.0 to every sum: their searches are skipped.
   std::vector<std::uint32_t> active;
-  for (std::uint32_t i = 0; i < result.bases.size(); ++i)
+  for (std::uint32_t i = 0; i < ordered_bases.size(); ++i)
     if (result.base_areas[i] > 0) active.push_back(i);
   const std::size_t chunks = (active.size() + kBasesPerChunk - 1) / kBasesPerChunk;
 
@@ -89,60 +117,96 @@ MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_a
   const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
   const std::size_t group = std::max<std::size_t>(1, std::min(chunks, 2 * threads));
   std::vector<ChunkSums> slots(group);
-  tbb::enumerable_thread_specific<Dijkstra> searches([&graph] { return Dijkstra(graph); });
+  tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
 
-  std::vector<double>& mu = result.mu;
-  mu.assign(n, 0.0);
+  std::vector<double> mu(n, 0.0);  // by new id
   for (std::size_t first = 0; first < chunks; first += group) {
     const std::size_t last = std::min(chunks, first + group);
     tbb::parallel_for(first, last, [&](std::size_t c) {
       ChunkSums& s = slots[c - first];
       if (s.sum.empty()) {
         s.sum.assign(n, 0.0);
-        s.touched_flag.assign(n, 0);
+        s.component_touched.assign(comps.count, 0);
       }
       Dijkstra& search = searches.local();
       const std::size_t end = std::min(active.size(), (c + 1) * kBasesPerChunk);
       for (std::size_t k = c * kBasesPerChunk; k < end; ++k) {
         const std::uint32_t i = active[k];
         const double a = result.base_areas[i];
-        search.run(result.bases[i]);
-        for (std::uint32_t v : search.reached()) {
-          if (!s.touched_flag[v]) {
-            s.touched_flag[v] = 1;
-            s.touched.push_back(v);
-          }
-          s.sum[v] += static_cast<double>(search.distance(v)) * a;
+        const std::uint32_t base = ordered_bases[i];
+        const std::uint32_t comp = ordered_component[base];
+        search.run(base);
+        // An unlimited search reaches exactly its component: one dense range.
+        assert(search.reached().size() == begin[comp + 1] - begin[comp]);
+        if (!s.component_touched[comp]) {
+          s.component_touched[comp] = 1;
+          s.touched.push_back(comp);
         }
+        const std::uint64_t* dist = search.distances().data();
+        double* sum = s.sum.data();
+        for (std::uint32_t v = begin[comp], stop = begin[comp + 1]; v < stop; ++v)
+          sum[v] += static_cast<double>(dist[v]) * a;
       }
     });
     for (std::size_t c = first; c < last; ++c) {  // chunk order
       ChunkSums& s = slots[c - first];
-      for (std::uint32_t v : s.touched) {
-        mu[v] += s.sum[v];
-        s.sum[v] = 0.0;
-        s.touched_flag[v] = 0;
+      for (std::uint32_t comp : s.touched) {
+        for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v) {
+          mu[v] += s.sum[v];
+          s.sum[v] = 0.0;
+        }
+        s.component_touched[comp] = 0;
       }
       s.touched.clear();
     }
   }
-  for (double& m : mu) m *= graph.unit;
+  result.mu.resize(n);
+  for (std::size_t v = 0; v < n; ++v) result.mu[v] = mu[new_id[v]] * ordered.unit;
+  std::vector<double>().swap(mu);
 
   // Normalise each component by its own min and max (section 3).
+  const std::vector<double>& m = result.mu;
   std::vector<double> lo(comps.count, std::numeric_limits<double>::infinity());
   std::vector<double> hi(comps.count, 0.0);
   for (std::size_t v = 0; v < n; ++v) {
     const std::uint32_t c = comps.component[v];
-    lo[c] = std::min(lo[c], mu[v]);
-    hi[c] = std::max(hi[c], mu[v]);
+    lo[c] = std::min(lo[c], m[v]);
+    hi[c] = std::max(hi[c], m[v]);
   }
   result.mu_n.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
     const std::uint32_t c = comps.component[v];
-    result.mu_n[v] = hi[c] > 0 ? (mu[v] - lo[c]) / hi[c] : 0.0;
+    result.mu_n[v] = hi[c] > 0 ? (m[v] - lo[c]) / hi[c] : 0.0;
   }
   result.component = std::move(comps.component);
   return result;
+}
+
+}  // namespace
+
+MuResult compute_mu(const TriMesh& mesh, std::span<const WeightedEdge> extra_edges, const MuOptions& options) {
+  if (mesh.vertex_count() == 0 || mesh.triangle_count() == 0)
+    throw InputError(fmt::format("mesh: empty ({} vertices, {} triangles): mu needs a surface", mesh.vertex_count(),
+                                 mesh.triangle_count()));
+  GeodesicGraph graph = build_geodesic_graph(mesh, extra_edges);  // validates indices first
+  const std::vector<double> areas = vertex_areas(mesh);
+  check_options(options);
+  Prepared prep = prepare(graph, areas);
+  const std::vector<std::uint32_t> new_id = locality_order(graph);
+  GeodesicGraph ordered = permute_graph(graph, new_id);
+  graph = GeodesicGraph{};  // only one copy of the graph in memory during the searches
+  return finish(ordered, areas, std::move(prep), new_id, options);
+}
+
+MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_areas, const MuOptions& options) {
+  const std::size_t n = graph.vertex_count();
+  if (n == 0) throw InputError("mesh: empty (0 vertices): mu needs a surface");
+  if (vertex_areas.size() != n)
+    throw InputError(fmt::format("mu: {} vertex areas for {} vertices", vertex_areas.size(), n));
+  check_options(options);
+  Prepared prep = prepare(graph, vertex_areas);
+  const std::vector<std::uint32_t> new_id = locality_order(graph);
+  return finish(permute_graph(graph, new_id), vertex_areas, std::move(prep), new_id, options);
 }
 
 }  // namespace topomatch
