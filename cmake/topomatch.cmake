@@ -2,6 +2,10 @@
 
 add_library(topomatch_warnings INTERFACE)
 target_compile_options(topomatch_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # g++ 12 reports -Wrestrict falsely inside std::string concatenation at -O3 (GCC bug 105329).
+  target_compile_options(topomatch_warnings INTERFACE -Wno-restrict)
+endif()
 if(TOPOMATCH_WERROR)
   target_compile_options(topomatch_warnings INTERFACE -Werror)
 endif()
