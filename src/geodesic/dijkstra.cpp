@@ -16,10 +16,7 @@ constexpr std::uint64_t kMaxBuckets = std::uint64_t{1} << 16;
 
 }  // namespace
 
-Dijkstra::Dijkstra(const GeodesicGraph& graph)
-    : graph_(graph),
-      dist_(graph.vertex_count(), kUnreached),
-      queued_(graph.vertex_count(), 0) {
+Dijkstra::Dijkstra(const GeodesicGraph& graph) : graph_(graph), queued_(graph.vertex_count(), 0) {
   const std::uint64_t half_median = std::max<std::uint64_t>(1, graph.median_length / 2);
   shift_ = std::bit_width(half_median) - 1;  // largest power of two <= half the median
   std::uint64_t longest = 0;
@@ -32,16 +29,31 @@ Dijkstra::Dijkstra(const GeodesicGraph& graph)
   buckets_.resize(count);
 }
 
+void Dijkstra::clear_labels() {
+  if (narrow_)
+    for (std::uint32_t v : reached_) dist32_[v] = kUnreached32;
+  else
+    for (std::uint32_t v : reached_) dist_[v] = kUnreached;
+  reached_.clear();
+}
+
 void Dijkstra::clear() {
   assert(pending_ == 0);
-  for (std::uint32_t v : reached_) dist_[v] = kUnreached;
-  reached_.clear();
+  clear_labels();
   current_ = 0;
 }
 
 void Dijkstra::add_source(std::uint32_t source, std::uint32_t owner) {
-  assert(pending_ == 0 && source < dist_.size());
-  if (owner_.empty()) owner_.assign(dist_.size(), 0);
+  assert(pending_ == 0 && source < queued_.size());
+  if (dist_.empty()) dist_.assign(queued_.size(), kUnreached);
+  if (narrow_) {  // the labels of a preceding run() carry over, as 64-bit labels
+    for (std::uint32_t v : reached_) {
+      dist_[v] = dist32_[v];
+      dist32_[v] = kUnreached32;
+    }
+    narrow_ = false;
+  }
+  if (owner_.empty()) owner_.assign(queued_.size(), 0);
   current_ = 0;  // the queue is empty, so the circular window can restart at 0
   if (dist_[source] == kUnreached) reached_.push_back(source);
   dist_[source] = 0;
@@ -52,36 +64,73 @@ void Dijkstra::add_source(std::uint32_t source, std::uint32_t owner) {
 }
 
 void Dijkstra::run(std::uint32_t source, std::uint64_t limit) {
-  assert(source < dist_.size());
+  assert(source < queued_.size());
   clear();
+  if (!force_wide_) {
+    if (dist32_.empty()) dist32_.assign(queued_.size(), kUnreached32);
+    narrow_ = true;
+    reached_.push_back(source);
+    dist32_[source] = 0;
+    queued_[source] = 1;
+    buckets_[0].push_back(source);
+    pending_ = 1;
+    if (drain<std::uint32_t, false, true>(limit)) return;
+    clear();  // a label did not fit 32 bits: redo this search, and all later ones, in 64
+    force_wide_ = true;
+  }
+  narrow_ = false;
+  if (dist_.empty()) dist_.assign(queued_.size(), kUnreached);
   reached_.push_back(source);
   dist_[source] = 0;
   queued_[source] = 1;
   buckets_[0].push_back(source);
   pending_ = 1;
   if (limit == kNoLimit)
-    drain<false, false>(limit);
+    drain<std::uint64_t, false, false>(limit);
   else
-    drain<false, true>(limit);
+    drain<std::uint64_t, false, true>(limit);
 }
 
 void Dijkstra::propagate(std::uint64_t limit) {
   assert(!owner_.empty() || pending_ == 0);
+  if (pending_ == 0) return;
   if (limit == kNoLimit)
-    drain<true, false>(limit);
+    drain<std::uint64_t, true, false>(limit);
   else
-    drain<true, true>(limit);
+    drain<std::uint64_t, true, true>(limit);
 }
 
-template <bool kOwners, bool kLimit>
-void Dijkstra::drain(std::uint64_t limit) {
+void Dijkstra::add_scaled_distances(std::uint32_t begin, std::uint32_t end, double factor, double* sum) const {
+  if (narrow_) {
+    const std::uint32_t* dist = dist32_.data();
+    for (std::uint32_t v = begin; v < end; ++v) sum[v] += static_cast<double>(dist[v]) * factor;
+  } else {
+    const std::uint64_t* dist = dist_.data();
+    for (std::uint32_t v = begin; v < end; ++v) sum[v] += static_cast<double>(dist[v]) * factor;
+  }
+}
+
+// Returns false iff a 32-bit search dropped a label below `limit` because it
+// did not fit (then the distances are incomplete and the caller redoes it).
+template <class Label, bool kOwners, bool kLimit>
+bool Dijkstra::drain(std::uint64_t limit) {
+  constexpr bool kNarrow = sizeof(Label) == 4;
+  constexpr std::uint64_t unreached = kNarrow ? kUnreached32 : kUnreached;
+  // Labels must stay below the "unreached" value of their width.
+  const std::uint64_t cap = kNarrow ? std::min<std::uint64_t>(limit, kUnreached32) : limit;
+  bool overflow = false;
   // Everything the inner loop touches lives in locals: the stores to the
   // queued bytes (unsigned char may alias anything) would otherwise force
   // members to be reloaded on every relaxation.
   const std::uint32_t* const offsets = graph_.offsets.data();
   const std::uint32_t* const targets = graph_.targets.data();
   const std::uint32_t* const lengths = graph_.lengths.data();
-  std::uint64_t* const dist = dist_.data();
+  Label* const dist = [this] {
+    if constexpr (kNarrow)
+      return dist32_.data();
+    else
+      return dist_.data();
+  }();
   std::uint8_t* const queued = queued_.data();
   std::uint32_t* const owner = owner_.data();
   std::vector<std::uint32_t>* const buckets = buckets_.data();
@@ -95,7 +144,12 @@ void Dijkstra::drain(std::uint64_t limit) {
     // Short edges can append to the bucket being drained: index, not iterators.
     for (std::size_t i = 0; i < bucket.size(); ++i) {
       const std::uint32_t u = bucket[i];
-      if (!queued[u] || (dist[u] >> shift) != current) continue;  // stale entry
+      if (i + 2 < bucket.size()) {  // the adjacency of a vertex two entries on is likely to be needed soon
+        const std::uint32_t w = offsets[bucket[i + 2]];
+        __builtin_prefetch(targets + w);
+        __builtin_prefetch(lengths + w);
+      }
+      if (!queued[u] || (std::uint64_t{dist[u]} >> shift) != current) continue;  // stale entry
       queued[u] = 0;
       const std::uint64_t du = dist[u];
       [[maybe_unused]] std::uint32_t owner_u = 0;
@@ -105,15 +159,19 @@ void Dijkstra::drain(std::uint64_t limit) {
       const std::uint32_t* length = lengths + offsets[u];
       for (; target != target_end; ++target, ++length) {
         const std::uint64_t nd = du + *length;
-        if constexpr (kLimit)
-          if (nd >= limit) continue;
+        if constexpr (kLimit || kNarrow) {
+          if (nd >= cap) {
+            if constexpr (kNarrow) overflow |= nd < limit;
+            continue;
+          }
+        }
         const std::uint32_t v = *target;
         const std::uint64_t dv = dist[v];
         bool better = nd < dv;
         if constexpr (kOwners) better = better || (nd == dv && owner_u < owner[v]);
         if (!better) continue;
-        if (dv == kUnreached) reached.push_back(v);
-        dist[v] = nd;
+        if (dv == unreached) reached.push_back(v);
+        dist[v] = static_cast<Label>(nd);
         if constexpr (kOwners) owner[v] = owner_u;
         const std::uint64_t nb = nd >> shift;
         if (queued[v] && (dv >> shift) == nb) continue;  // its live entry is already there
@@ -128,6 +186,7 @@ void Dijkstra::drain(std::uint64_t limit) {
   }
   current_ = current;
   pending_ = pending;
+  return !overflow;
 }
 
 std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source, std::uint64_t limit) {

@@ -28,6 +28,11 @@ inline constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::ma
 /// so the distances equal those of exact Dijkstra (paths sum in integers,
 /// there is no rounding). Distances are in GeodesicGraph units.
 ///
+/// run() keeps labels in 32 bits (half the memory traffic of the inner
+/// loop); a label that would reach 2^32 - 1 makes it redo that search with
+/// 64-bit labels, and stay with them, so the result is exact either way.
+/// The multi-source search (add_source, propagate) always uses 64 bits.
+///
 /// Not thread-safe; use one instance per thread. The graph must outlive it.
 class Dijkstra {
 public:
@@ -52,9 +57,13 @@ public:
   /// that distance, the smallest owner. Labels >= `limit` are not inserted.
   void propagate(std::uint64_t limit = kNoLimit);
 
-  std::uint64_t distance(std::uint32_t v) const { return dist_[v]; }
-  /// distance(v) for every vertex, as one array of vertex_count() entries.
-  std::span<const std::uint64_t> distances() const { return dist_; }
+  std::uint64_t distance(std::uint32_t v) const {
+    if (narrow_) return dist32_[v] == kUnreached32 ? kUnreached : dist32_[v];
+    return dist_.empty() ? kUnreached : dist_[v];
+  }
+  /// sum[v] += distance(v) * factor for v in [begin, end), converted to
+  /// double; precondition: the last search reached every vertex of the range.
+  void add_scaled_distances(std::uint32_t begin, std::uint32_t end, double factor, double* sum) const;
   /// Owner of v's label; meaningful only for reached vertices after propagate().
   std::uint32_t owner(std::uint32_t v) const { return owner_[v]; }
   /// Every vertex with a finite label, in order of first reach.
@@ -63,15 +72,21 @@ public:
   int bucket_shift() const { return shift_; }
 
 private:
-  template <bool kOwners, bool kLimit>
-  void drain(std::uint64_t limit);
+  static constexpr std::uint32_t kUnreached32 = std::numeric_limits<std::uint32_t>::max();
+
+  template <class Label, bool kOwners, bool kLimit>
+  bool drain(std::uint64_t limit);
+  void clear_labels();
 
   const GeodesicGraph& graph_;
   int shift_ = 0;
   std::uint64_t mask_ = 0;
   std::uint64_t current_ = 0;  // absolute index of the bucket being drained
   std::size_t pending_ = 0;    // entries in all buckets, stale ones included
-  std::vector<std::uint64_t> dist_;
+  bool narrow_ = false;       // the labels of the last search are in dist32_
+  bool force_wide_ = false;   // a 32-bit search overflowed once: stay with 64 bits
+  std::vector<std::uint64_t> dist_;    // allocated on first use
+  std::vector<std::uint32_t> dist32_;  // allocated on first use
   std::vector<std::uint32_t> owner_;     // allocated by the first add_source
   std::vector<std::uint8_t> queued_;     // 1 iff a live entry sits in bucket (dist >> shift)
   std::vector<std::uint32_t> reached_;

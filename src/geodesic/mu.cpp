@@ -142,10 +142,7 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
           s.component_touched[comp] = 1;
           s.touched.push_back(comp);
         }
-        const std::uint64_t* dist = search.distances().data();
-        double* sum = s.sum.data();
-        for (std::uint32_t v = begin[comp], stop = begin[comp + 1]; v < stop; ++v)
-          sum[v] += static_cast<double>(dist[v]) * a;
+        search.add_scaled_distances(begin[comp], begin[comp + 1], a, s.sum.data());
       }
     });
     for (std::size_t c = first; c < last; ++c) {  // chunk order
