@@ -8,6 +8,10 @@
 #include <tuple>
 #include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "common/error.h"
 
 namespace topomatch {
@@ -26,22 +30,37 @@ double norm2(P2 a) { return std::sqrt(dot2(a, a)); }
 
 using Tri2 = std::array<P2, 3>;
 
-// Whether segment a-b lies in the union of the closed triangles, each grown by eps.
-bool segment_in_union(P2 a, P2 b, const Tri2* tris, std::size_t count, double eps) {
-  const P2 d = b - a;
-  const double len = norm2(d);
-  if (len == 0) return false;
+// A triangle counter-clockwise, with its edge vectors and lengths, computed
+// once per triangle and reused by every candidate segment tested against it.
+struct Region {
+  Tri2 t;
+  std::array<P2, 3> e;
+  std::array<double, 3> el;
+};
+
+Region make_region(Tri2 t) {
+  if (cross2(t[1] - t[0], t[2] - t[0]) < 0) std::swap(t[1], t[2]);
+  Region r{t, {}, {}};
+  for (int k = 0; k < 3; ++k) {
+    r.e[k] = t[(k + 1) % 3] - t[k];
+    r.el[k] = norm2(r.e[k]);
+  }
+  return r;
+}
+
+// Whether segment a-b (of length len > 0) lies in the union of the closed
+// triangles, each grown by eps.
+bool segment_in_union(P2 a, P2 b, double len, const Region* const* tris, std::size_t count, double eps) {
   std::array<std::pair<double, double>, 3> cover{};
   std::size_t covers = 0;
   for (std::size_t q = 0; q < count; ++q) {
-    Tri2 t = tris[q];
-    if (cross2(t[1] - t[0], t[2] - t[0]) < 0) std::swap(t[1], t[2]);
+    const Region& r = *tris[q];
     double lo = 0, hi = 1;
     for (int k = 0; k < 3 && lo <= hi; ++k) {
-      P2 e = t[(k + 1) % 3] - t[k];
-      double el = norm2(e);
+      const P2 e = r.e[k];
+      const double el = r.el[k];
       // Signed distance to the edge line, positive inside, linear along the segment.
-      double d0 = cross2(e, a - t[k]) / el, d1 = cross2(e, b - t[k]) / el;
+      double d0 = cross2(e, a - r.t[k]) / el, d1 = cross2(e, b - r.t[k]) / el;
       double slope = d1 - d0;
       if (std::abs(slope) <= 1e-300) {
         if (d0 < -eps) hi = -1;
@@ -67,10 +86,9 @@ bool segment_in_union(P2 a, P2 b, const Tri2* tris, std::size_t count, double ep
   return reach >= 1 - tol;
 }
 
-// Whether point c lies within eps of the open segment a-b, away from its ends.
-bool passes_through(P2 a, P2 b, P2 c, double eps) {
-  P2 d = b - a;
-  double len = norm2(d);
+// Whether point c lies within eps of the open segment from a along d (of
+// length len), away from its ends.
+bool passes_through(P2 a, P2 d, double len, P2 c, double eps) {
   double t = dot2(c - a, d) / (len * len);
   if (t * len <= eps || (1 - t) * len <= eps) return false;
   return std::abs(cross2(d, c - a)) / len <= eps;
@@ -97,12 +115,23 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
     usable[t] = true;
     for (int k = 0; k < 3; ++k) pairs.emplace_back(edge_key(tri[k], tri[(k + 1) % 3]), static_cast<std::uint32_t>(t));
   }
-  std::sort(pairs.begin(), pairs.end());
-  std::vector<std::uint64_t> edges;  // sorted distinct mesh edges
-  for (const auto& [key, t] : pairs)
-    if (edges.empty() || edges.back() != key) edges.push_back(key);
+  tbb::parallel_sort(pairs.begin(), pairs.end());  // (key, triangle) pairs are distinct: any sort gives this order
+  // Distinct mesh edges as CSR by lower vertex: the higher ends of vertex a's
+  // edges are higher[first[a] .. first[a + 1]), ascending.
+  std::vector<std::uint32_t> first(n + 1, 0), higher;
+  higher.reserve(pairs.size() / 2 + 1);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const std::uint64_t key = std::get<0>(pairs[i]);
+    if (i > 0 && std::get<0>(pairs[i - 1]) == key) continue;
+    ++first[(key >> 32) + 1];
+    higher.push_back(static_cast<std::uint32_t>(key));
+  }
+  for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
   auto is_edge = [&](std::uint32_t a, std::uint32_t b) {
-    return std::binary_search(edges.begin(), edges.end(), edge_key(a, b));
+    if (a > b) std::swap(a, b);
+    for (std::uint32_t i = first[a]; i < first[a + 1]; ++i)
+      if (higher[i] >= b) return higher[i] == b;
+    return false;
   };
   // across[3 t + k]: the other triangle on edge k of t if exactly two hold it, else -1.
   std::vector<std::int64_t> across(3 * nt, -1);
@@ -121,66 +150,89 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
     i = j;
   }
 
-  std::vector<WeightedEdge> out;
-  for (std::size_t tc = 0; tc < nt; ++tc) {
-    if (!usable[tc]) continue;
-    const Triangle& u = mesh.triangles[tc];
-    const Vec3 &p0 = mesh.positions[u[0]], &p1 = mesh.positions[u[1]], &p2 = mesh.positions[u[2]];
-    const double longest = std::max({distance(p0, p1), distance(p1, p2), distance(p2, p0)});
-    const Vec3 normal = cross(p1 - p0, p2 - p0);
-    if (!(norm(normal) > 1e-12 * longest * longest)) continue;  // zero-area t_c has no plane
-    const Vec3 ex = (p1 - p0) * (1.0 / distance(p0, p1));
-    const Vec3 ey = cross(normal * (1.0 / norm(normal)), ex);
-    auto flat = [&](const Vec3& p) { return P2{dot(p - p0, ex), dot(p - p0, ey)}; };
-    const std::array<P2, 3> u2{flat(p0), flat(p1), flat(p2)};
-    const Tri2 centre{u2[0], u2[1], u2[2]};
-    const double eps = 1e-9 * longest;
+  // Triangles are independent: blocks of them in parallel, each into its own
+  // list; the lists are concatenated and sorted, so the result does not
+  // depend on the blocks or the thread count.
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (nt + kBlock - 1) / kBlock;
+  std::vector<std::vector<WeightedEdge>> found(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t block) {
+    std::vector<WeightedEdge>& out = found[block];
+    out.reserve(3 * kBlock);
+    for (std::size_t tc = block * kBlock, tc_end = std::min(nt, tc + kBlock); tc < tc_end; ++tc) {
+      if (!usable[tc]) continue;
+      const Triangle& u = mesh.triangles[tc];
+      const Vec3 &p0 = mesh.positions[u[0]], &p1 = mesh.positions[u[1]], &p2 = mesh.positions[u[2]];
+      const double longest = std::max({distance(p0, p1), distance(p1, p2), distance(p2, p0)});
+      const Vec3 normal = cross(p1 - p0, p2 - p0);
+      if (!(norm(normal) > 1e-12 * longest * longest)) continue;  // zero-area t_c has no plane
+      const Vec3 ex = (p1 - p0) * (1.0 / distance(p0, p1));
+      const Vec3 ey = cross(normal * (1.0 / norm(normal)), ex);
+      auto flat = [&](const Vec3& p) { return P2{dot(p - p0, ex), dot(p - p0, ey)}; };
+      const std::array<P2, 3> u2{flat(p0), flat(p1), flat(p2)};
+      const double eps = 1e-9 * longest;
 
-    struct Unfolded {
-      bool valid = false;
-      std::uint32_t vertex = 0;
-      P2 at;
-    };
-    std::array<Unfolded, 3> v{};  // v[k] lies across edge (u[k], u[k+1])
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = u[k], b = u[(k + 1) % 3];
-      std::int64_t nb = across[3 * tc + k];
-      if (nb < 0) continue;
-      const Triangle& other = mesh.triangles[static_cast<std::size_t>(nb)];
-      std::uint32_t w = other[0] != a && other[0] != b ? other[0] : other[1] != a && other[1] != b ? other[1] : other[2];
-      if (w == u[(k + 2) % 3]) continue;  // a duplicate of t_c
-      const Vec3 &pa = mesh.positions[a], &pb = mesh.positions[b], &pw = mesh.positions[w];
-      const double edge_len = distance(pa, pb);
-      const Vec3 e = (pb - pa) * (1.0 / edge_len);
-      const double along = dot(pw - pa, e);
-      const double height = norm(pw - pa - e * along);
-      if (!(height > 1e-12 * std::max(edge_len, distance(pa, pw)))) continue;  // zero-area neighbour
-      // Rotate about the shared edge onto the side away from t_c's third corner.
-      P2 a2 = u2[k], b2 = u2[(k + 1) % 3], e2 = (b2 - a2) * (1.0 / norm2(b2 - a2));
-      P2 perp{-e2.y, e2.x};
-      if (dot2(perp, u2[(k + 2) % 3] - a2) > 0) perp = perp * -1.0;
-      v[k] = {true, w, a2 + e2 * along + perp * height};
-    }
+      struct Unfolded {
+        bool valid = false;
+        std::uint32_t vertex = 0;
+        P2 at;
+      };
+      std::array<Unfolded, 3> v{};  // v[k] lies across edge (u[k], u[k+1])
+      for (int k = 0; k < 3; ++k) {
+        std::uint32_t a = u[k], b = u[(k + 1) % 3];
+        std::int64_t nb = across[3 * tc + k];
+        if (nb < 0) continue;
+        const Triangle& other = mesh.triangles[static_cast<std::size_t>(nb)];
+        std::uint32_t w = other[0] != a && other[0] != b ? other[0] : other[1] != a && other[1] != b ? other[1] : other[2];
+        if (w == u[(k + 2) % 3]) continue;  // a duplicate of t_c
+        const Vec3 &pa = mesh.positions[a], &pb = mesh.positions[b], &pw = mesh.positions[w];
+        const double edge_len = distance(pa, pb);
+        const Vec3 e = (pb - pa) * (1.0 / edge_len);
+        const double along = dot(pw - pa, e);
+        const double height = norm(pw - pa - e * along);
+        if (!(height > 1e-12 * std::max(edge_len, distance(pa, pw)))) continue;  // zero-area neighbour
+        // Rotate about the shared edge onto the side away from t_c's third corner.
+        P2 a2 = u2[k], b2 = u2[(k + 1) % 3], e2 = (b2 - a2) * (1.0 / norm2(b2 - a2));
+        P2 perp{-e2.y, e2.x};
+        if (dot2(perp, u2[(k + 2) % 3] - a2) > 0) perp = perp * -1.0;
+        v[k] = {true, w, a2 + e2 * along + perp * height};
+      }
 
-    auto consider = [&](std::uint32_t a, P2 pa, std::uint32_t b, P2 pb, std::initializer_list<Tri2> region) {
-      if (a == b || is_edge(a, b)) return;
-      for (P2 corner : u2)
-        if (passes_through(pa, pb, corner, eps)) return;
-      if (!segment_in_union(pa, pb, region.begin(), region.size(), eps)) return;
-      out.push_back({std::min(a, b), std::max(a, b), norm2(pb - pa)});
-    };
-    for (int i = 0; i < 3; ++i) {
-      if (!v[i].valid) continue;
-      const Tri2 ti{u2[i], u2[(i + 1) % 3], v[i].at};
-      consider(v[i].vertex, v[i].at, u[(i + 2) % 3], u2[(i + 2) % 3], {centre, ti});
-      for (int j = i + 1; j < 3; ++j) {
-        if (!v[j].valid) continue;
-        const Tri2 tj{u2[j], u2[(j + 1) % 3], v[j].at};
-        consider(v[i].vertex, v[i].at, v[j].vertex, v[j].at, {centre, ti, tj});
+      auto consider = [&](std::uint32_t a, P2 pa, std::uint32_t b, P2 pb, std::initializer_list<const Region*> region) {
+        if (a == b || is_edge(a, b)) return;
+        const P2 d = pb - pa;
+        const double len = norm2(d);
+        if (len == 0) return;  // coincident unfolded points: no segment
+        for (P2 corner : u2)
+          if (passes_through(pa, d, len, corner, eps)) return;
+        if (!segment_in_union(pa, pb, len, region.begin(), region.size(), eps)) return;
+        out.push_back({std::min(a, b), std::max(a, b), norm2(pb - pa)});
+      };
+      const Region centre = make_region({u2[0], u2[1], u2[2]});
+      std::array<Region, 3> across_region{};
+      for (int i = 0; i < 3; ++i)
+        if (v[i].valid) across_region[i] = make_region({u2[i], u2[(i + 1) % 3], v[i].at});
+      for (int i = 0; i < 3; ++i) {
+        if (!v[i].valid) continue;
+        const Region* ti = &across_region[i];
+        consider(v[i].vertex, v[i].at, u[(i + 2) % 3], u2[(i + 2) % 3], {&centre, ti});
+        for (int j = i + 1; j < 3; ++j) {
+          if (!v[j].valid) continue;
+          consider(v[i].vertex, v[i].at, v[j].vertex, v[j].at, {&centre, ti, &across_region[j]});
+        }
       }
     }
+  });
+  std::size_t total = 0;
+  for (const auto& f : found) total += f.size();
+  std::vector<WeightedEdge> out;
+  out.reserve(total);
+  for (auto& f : found) {
+    out.insert(out.end(), f.begin(), f.end());
+    std::vector<WeightedEdge>().swap(f);
   }
-  std::sort(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
+  // Equal (u, v, length) entries are equal values, so any sort gives this order.
+  tbb::parallel_sort(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
     return std::tie(x.u, x.v, x.length) < std::tie(y.u, y.v, y.length);
   });
   out.erase(std::unique(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
