@@ -1,12 +1,12 @@
 #include "mesh/clean.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
-#include <unordered_map>
-#include <unordered_set>
 
 #include <fmt/core.h>
+#include <tbb/parallel_sort.h>
 
 #include "common/error.h"
 
@@ -14,34 +14,22 @@ namespace topomatch {
 
 namespace {
 
-struct PositionKey {
-  std::uint64_t x, y, z;
-  bool operator==(const PositionKey&) const = default;
-};
-
-// splitmix64 finaliser: float-derived doubles have ~29 zero low bits, so the
-// components must be mixed thoroughly before bucketing.
-std::uint64_t mix(std::uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-struct PositionHash {
-  std::size_t operator()(const PositionKey& k) const {
-    return static_cast<std::size_t>(mix(mix(mix(k.x) ^ k.y) ^ k.z));
-  }
-};
-
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v == 0 ? 0.0 : v); }  // -0.0 welds with 0.0
 
-using TriangleKey = std::array<std::uint32_t, 3>;
-struct TriangleHash {
-  std::size_t operator()(const TriangleKey& k) const {
-    return static_cast<std::size_t>(mix((std::uint64_t{k[0]} << 32 | k[1]) ^ mix(k[2])));
-  }
+// A vertex's exact position bits and its index: sorting these groups equal
+// positions together with the lowest index first.
+struct PositionKey {
+  std::uint64_t x, y, z;
+  std::uint32_t index;
+  auto operator<=>(const PositionKey&) const = default;
+};
+
+// A triangle's sorted corners and its index: sorting groups repeats with
+// the first one in triangle order first.
+struct TriangleKey {
+  std::array<std::uint32_t, 3> corners;
+  std::uint32_t index;
+  auto operator<=>(const TriangleKey&) const = default;
 };
 
 }  // namespace
@@ -56,41 +44,58 @@ CleanResult clean_mesh(const TriMesh& mesh) {
       if (v >= n) throw InputError(fmt::format("clean_mesh: triangle {} has vertex index {} out of range ({} vertices)", t, v, n));
 
   CleanResult result;
-  // 1. Weld: representative = first vertex at that exact position.
+  // 1. Weld: representative = first vertex at that exact position (sort-based:
+  // all keys are distinct, so any sort gives the same order).
   std::vector<std::uint32_t> rep(n);
   {
-    std::unordered_map<PositionKey, std::uint32_t, PositionHash> first;
-    first.reserve(n);
+    std::vector<PositionKey> keys(n);
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& p = mesh.positions[i];
-      auto [it, inserted] = first.try_emplace(PositionKey{bits(p[0]), bits(p[1]), bits(p[2])}, static_cast<std::uint32_t>(i));
-      rep[i] = it->second;
-      if (!inserted) ++result.welded_vertices;
+      keys[i] = {bits(p[0]), bits(p[1]), bits(p[2]), static_cast<std::uint32_t>(i)};
+    }
+    tbb::parallel_sort(keys.begin(), keys.end());
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool same = i > 0 && keys[i].x == keys[i - 1].x && keys[i].y == keys[i - 1].y && keys[i].z == keys[i - 1].z;
+      rep[keys[i].index] = same ? rep[keys[i - 1].index] : keys[i].index;
+      if (same) ++result.welded_vertices;
     }
   }
-  // 2. Triangles.
+  // 2. Triangles: drop those with a repeated corner or (near) zero area, then
+  // every repeat of an earlier kept triangle (same corners in any order).
   const double diagonal = bounding_box_diagonal(mesh);
   const double min_double_area = kZeroAreaRelative * diagonal * diagonal;
-  std::vector<Triangle> kept;
-  kept.reserve(mesh.triangle_count());
-  std::unordered_set<TriangleKey, TriangleHash> seen;
-  seen.reserve(mesh.triangle_count());
-  for (const Triangle& t : mesh.triangles) {
+  const std::size_t nt = mesh.triangle_count();
+  std::vector<Triangle> welded(nt);
+  std::vector<std::uint8_t> keep(nt, 0);
+  std::vector<TriangleKey> tri_keys;
+  tri_keys.reserve(nt);
+  for (std::size_t i = 0; i < nt; ++i) {
+    const Triangle& t = mesh.triangles[i];
     const Triangle w{rep[t[0]], rep[t[1]], rep[t[2]]};
+    welded[i] = w;
     const Vec3 &a = mesh.positions[w[0]], &b = mesh.positions[w[1]], &c = mesh.positions[w[2]];
     const bool repeated = w[0] == w[1] || w[1] == w[2] || w[0] == w[2];
     if (repeated || norm(cross(b - a, c - a)) <= min_double_area) {
       ++result.dropped_triangles;
       continue;
     }
-    TriangleKey key = w;
-    std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) {
+    TriangleKey key{w, static_cast<std::uint32_t>(i)};
+    std::sort(key.corners.begin(), key.corners.end());
+    tri_keys.push_back(key);
+  }
+  tbb::parallel_sort(tri_keys.begin(), tri_keys.end());
+  for (std::size_t k = 0; k < tri_keys.size(); ++k) {
+    if (k > 0 && tri_keys[k].corners == tri_keys[k - 1].corners) {
       ++result.dropped_triangles;
       continue;
     }
-    kept.push_back(w);
+    keep[tri_keys[k].index] = 1;
   }
+  std::vector<TriangleKey>().swap(tri_keys);
+  std::vector<Triangle> kept;
+  kept.reserve(nt);
+  for (std::size_t i = 0; i < nt; ++i)
+    if (keep[i]) kept.push_back(welded[i]);
   // 3. Compact: referenced representatives, in index order.
   std::vector<std::uint8_t> used(n, 0);
   for (const Triangle& t : kept)
