@@ -96,6 +96,19 @@ ResampleResult resample(const TriMesh& mesh, const ResampleOptions& options) {
   }
   TriMesh& m = result.mesh;
 
+  // Most meshes need no split at all: then the longest edge is all the
+  // answer needs, and the edge table (a sort of 3 T entries) is skipped.
+  {
+    double longest = 0;
+    for (const Triangle& tri : m.triangles)
+      for (int k = 0; k < 3; ++k)
+        longest = std::max(longest, distance(m.positions[tri[k]], m.positions[tri[(k + 1) % 3]]));
+    if (longest <= p) {
+      result.longest_edge = longest;
+      result.added_vertices = 0;
+      return result;
+    }
+  }
   for (;;) {
     EdgeTable t = build_edges(m);
     double longest = 0;
