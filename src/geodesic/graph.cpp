@@ -1,6 +1,7 @@
 #include "geodesic/graph.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cassert>
@@ -73,7 +74,8 @@ GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const Weighted
     edges.push_back({edge_key(e.u, e.v), e.length});
   }
   // Sort by key then length, keep the first (shortest) of each key.
-  std::sort(edges.begin(), edges.end(), [](const KeyedEdge& x, const KeyedEdge& y) {
+  // Entries equal under this order are equal values, so any sort gives this result.
+  tbb::parallel_sort(edges.begin(), edges.end(), [](const KeyedEdge& x, const KeyedEdge& y) {
     return x.key != y.key ? x.key < y.key : x.length < y.length;
   });
   edges.erase(std::unique(edges.begin(), edges.end(),
