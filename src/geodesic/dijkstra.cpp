@@ -21,6 +21,7 @@ Dijkstra::Dijkstra(const GeodesicGraph& graph) : graph_(graph), queued_(graph.ve
   shift_ = std::bit_width(half_median) - 1;  // largest power of two <= half the median
   std::uint64_t longest = 0;
   for (std::uint32_t len : graph.lengths) longest = std::max<std::uint64_t>(longest, len);
+  longest_ = longest;
   // A relaxation from bucket k lands at most (longest >> shift) + 1 buckets
   // ahead, so this many buckets never wrap onto a live one.
   while (((longest >> shift_) + 2) > kMaxBuckets) ++shift_;
@@ -74,7 +75,7 @@ void Dijkstra::run(std::uint32_t source, std::uint64_t limit) {
     queued_[source] = 1;
     buckets_[0].push_back(source);
     pending_ = 1;
-    if (drain<std::uint32_t, false, true>(limit)) return;
+    if (limit == kNoLimit ? drain<std::uint32_t, false, false>(limit) : drain<std::uint32_t, false, true>(limit)) return;
     clear();  // a label did not fit 32 bits: redo this search, and all later ones, in 64
     force_wide_ = true;
   }
@@ -154,30 +155,45 @@ bool Dijkstra::drain(std::uint64_t limit) {
       const std::uint64_t du = dist[u];
       [[maybe_unused]] std::uint32_t owner_u = 0;
       if constexpr (kOwners) owner_u = owner[u];
-      const std::uint32_t* target = targets + offsets[u];
-      const std::uint32_t* const target_end = targets + offsets[u + 1];
-      const std::uint32_t* length = lengths + offsets[u];
-      for (; target != target_end; ++target, ++length) {
-        const std::uint64_t nd = du + *length;
-        if constexpr (kLimit || kNarrow) {
-          if (nd >= cap) {
-            if constexpr (kNarrow) overflow |= nd < limit;
-            continue;
+      // Relaxes u's edges; kCheck: test each new label against the cap.
+      auto relax = [&]<bool kCheck>() {
+        const std::uint32_t* target = targets + offsets[u];
+        const std::uint32_t* const target_end = targets + offsets[u + 1];
+        const std::uint32_t* length = lengths + offsets[u];
+        for (; target != target_end; ++target, ++length) {
+          const std::uint64_t nd = du + *length;
+          if constexpr (kCheck) {
+            if (nd >= cap) {
+              if constexpr (kNarrow) overflow |= nd < limit;
+              continue;
+            }
           }
+          const std::uint32_t v = *target;
+          const std::uint64_t dv = dist[v];
+          bool better = nd < dv;
+          if constexpr (kOwners) better = better || (nd == dv && owner_u < owner[v]);
+          if (!better) continue;
+          if (dv == unreached) reached.push_back(v);
+          dist[v] = static_cast<Label>(nd);
+          if constexpr (kOwners) owner[v] = owner_u;
+          const std::uint64_t nb = nd >> shift;
+          if (queued[v] && (dv >> shift) == nb) continue;  // its live entry is already there
+          queued[v] = 1;
+          buckets[nb & mask].push_back(v);
+          ++pending;
         }
-        const std::uint32_t v = *target;
-        const std::uint64_t dv = dist[v];
-        bool better = nd < dv;
-        if constexpr (kOwners) better = better || (nd == dv && owner_u < owner[v]);
-        if (!better) continue;
-        if (dv == unreached) reached.push_back(v);
-        dist[v] = static_cast<Label>(nd);
-        if constexpr (kOwners) owner[v] = owner_u;
-        const std::uint64_t nb = nd >> shift;
-        if (queued[v] && (dv >> shift) == nb) continue;  // its live entry is already there
-        queued[v] = 1;
-        buckets[nb & mask].push_back(v);
-        ++pending;
+      };
+      if constexpr (kLimit)
+        relax.template operator()<true>();
+      else if constexpr (kNarrow) {
+        // Unlimited 32-bit search: only a label within the longest edge of
+        // 2^32 - 1 can overflow, so the per-edge test is needed only there.
+        if (du + longest_ < kUnreached32)
+          relax.template operator()<false>();
+        else
+          relax.template operator()<true>();
+      } else {
+        relax.template operator()<false>();
       }
     }
     pending -= bucket.size();

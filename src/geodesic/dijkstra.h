@@ -80,6 +80,7 @@ private:
 
   const GeodesicGraph& graph_;
   int shift_ = 0;
+  std::uint64_t longest_ = 0;  // longest edge, in units
   std::uint64_t mask_ = 0;
   std::uint64_t current_ = 0;  // absolute index of the bucket being drained
   std::size_t pending_ = 0;    // entries in all buckets, stale ones included
