@@ -39,8 +39,11 @@ struct MuResult {
 /// zero area) gets mu_n = 0. Every value is finite and mu_n is in [0, 1].
 ///
 /// Runs the per-base searches in parallel with oneTBB; the result is the same
-/// bit for bit for any thread count. Memory: the graph, ~(13 p + 18 p) bytes
-/// per vertex for p threads, and the result.
+/// bit for bit for any thread count. The searches run on a locality-ordered
+/// copy of the graph (locality_order, permute_graph; docs/performance.md);
+/// this overload frees the original first. Memory: the graph, ~(9 p + 16 p)
+/// bytes per vertex for p threads (+8 p after a 64-bit label fallback), and
+/// the result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or
 /// coordinate is invalid, an extra edge is invalid (build_geodesic_graph) or
 /// base_radius_factor is not finite and > 0.
@@ -50,6 +53,7 @@ MuResult compute_mu(const TriMesh& mesh, std::span<const WeightedEdge> extra_edg
 /// vertex (mesh/mesh.h vertex_areas); a component's area(S) is the sum of
 /// its vertex areas. Throws InputError if the graph is empty, the sizes
 /// differ, an area is negative or not finite, or the factor is invalid.
+/// Holds one renamed copy of `graph` while it runs.
 MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_areas,
                     const MuOptions& options = {});
 
