@@ -126,20 +126,20 @@ Components connected_components(const GeodesicGraph& graph) {
   const std::size_t n = graph.vertex_count();
   constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
   Components c;
-  c.component.assign(n, unset);
+  c.vertex_component.assign(n, unset);
   std::vector<std::uint32_t> stack;
   for (std::size_t s = 0; s < n; ++s) {
-    if (c.component[s] != unset) continue;
+    if (c.vertex_component[s] != unset) continue;
     const std::uint32_t id = c.count++;
-    c.component[s] = id;
+    c.vertex_component[s] = id;
     stack.push_back(static_cast<std::uint32_t>(s));
     while (!stack.empty()) {
       const std::uint32_t u = stack.back();
       stack.pop_back();
       for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
         const std::uint32_t v = graph.targets[e];
-        if (c.component[v] == unset) {
-          c.component[v] = id;
+        if (c.vertex_component[v] == unset) {
+          c.vertex_component[v] = id;
           stack.push_back(v);
         }
       }

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "mesh/components.h"
 #include "mesh/mesh.h"
 
 namespace topomatch {
@@ -42,12 +43,8 @@ inline constexpr int kUnitBits = 20;
 /// a negative or non-finite length, or if the mesh has more than 2^31 edges.
 GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const WeightedEdge> extra_edges);
 
-/// Connected components of the graph: component[v] in [0, count), numbered
-/// in order of their lowest vertex index.
-struct Components {
-  std::vector<std::uint32_t> component;
-  std::uint32_t count = 0;
-};
+/// Connected components of the graph (mesh/components.h's Components):
+/// vertex_component[v] in [0, count), numbered in order of their lowest vertex index.
 Components connected_components(const GeodesicGraph& graph);
 
 /// A vertex order for cache locality: breadth-first, starting from the

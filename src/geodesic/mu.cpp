@@ -55,7 +55,7 @@ Prepared prepare(const GeodesicGraph& graph, std::span<const double> vertex_area
   for (std::size_t v = 0; v < n; ++v) {
     if (!(vertex_areas[v] >= 0) || !std::isfinite(vertex_areas[v]))
       throw InputError(fmt::format("mu: vertex {} has invalid area {}", v, vertex_areas[v]));
-    p.component_area[p.comps.component[v]] += vertex_areas[v];
+    p.component_area[p.comps.vertex_component[v]] += vertex_areas[v];
   }
   return p;
 }
@@ -87,8 +87,8 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   std::vector<std::uint32_t> ordered_component(n);
   std::vector<double> ordered_areas(n);
   for (std::size_t v = 0; v < n; ++v) {
-    ++begin[comps.component[v] + 1];
-    ordered_component[new_id[v]] = comps.component[v];
+    ++begin[comps.vertex_component[v] + 1];
+    ordered_component[new_id[v]] = comps.vertex_component[v];
     ordered_areas[new_id[v]] = vertex_areas[v];
   }
   for (std::uint32_t c = 0; c < comps.count; ++c) begin[c + 1] += begin[c];
@@ -166,16 +166,16 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   std::vector<double> lo(comps.count, std::numeric_limits<double>::infinity());
   std::vector<double> hi(comps.count, 0.0);
   for (std::size_t v = 0; v < n; ++v) {
-    const std::uint32_t c = comps.component[v];
+    const std::uint32_t c = comps.vertex_component[v];
     lo[c] = std::min(lo[c], m[v]);
     hi[c] = std::max(hi[c], m[v]);
   }
   result.mu_n.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
-    const std::uint32_t c = comps.component[v];
+    const std::uint32_t c = comps.vertex_component[v];
     result.mu_n[v] = hi[c] > 0 ? (m[v] - lo[c]) / hi[c] : 0.0;
   }
-  result.component = std::move(comps.component);
+  result.component = std::move(comps.vertex_component);
   return result;
 }
 

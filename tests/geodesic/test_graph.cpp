@@ -86,7 +86,7 @@ TEST(GeodesicGraph, ComponentsAreNumberedByLowestVertex) {
   ASSERT_EQ(c.count, 3u);
   const std::size_t sphere = make_icosphere(1).vertex_count();
   for (std::size_t v = 0; v < m.vertex_count(); ++v)
-    EXPECT_EQ(c.component[v], v < sphere ? 0u : v + 1 < m.vertex_count() ? 1u : 2u) << v;
+    EXPECT_EQ(c.vertex_component[v], v < sphere ? 0u : v + 1 < m.vertex_count() ? 1u : 2u) << v;
   // An extra edge joins two components.
   const std::vector<WeightedEdge> bridge = {{0, static_cast<std::uint32_t>(sphere), 1.0}};
   EXPECT_EQ(connected_components(build_geodesic_graph(m, bridge)).count, 2u);

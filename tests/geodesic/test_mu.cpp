@@ -54,7 +54,7 @@ TEST(Bases, AreasSumToSurfaceAreaAndFormAnRNet) {
   const std::uint64_t limit = static_cast<std::uint64_t>(std::ceil(std::sqrt(0.005 * area) / g.unit));
   const Components comps = connected_components(g);
   const std::vector<std::uint64_t> limits = {limit};
-  const BaseSelection s = select_bases(g, areas, comps.component, limits);
+  const BaseSelection s = select_bases(g, areas, comps.vertex_component, limits);
   double sum = 0;
   for (double a : s.base_areas) sum += a;
   EXPECT_NEAR(sum, area, 1e-12 * area);

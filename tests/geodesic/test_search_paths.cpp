@@ -97,7 +97,7 @@ TEST(SearchPaths, LocalityOrderIsAPermutationWithContiguousComponents) {
   const Components comps = connected_components(g);
   ASSERT_EQ(comps.count, 2u);
   const std::uint32_t sphere = static_cast<std::uint32_t>(make_icosphere(3).vertex_count());
-  for (std::uint32_t v = 0; v < g.vertex_count(); ++v) EXPECT_EQ(new_id[v] < sphere, comps.component[v] == 0) << v;
+  for (std::uint32_t v = 0; v < g.vertex_count(); ++v) EXPECT_EQ(new_id[v] < sphere, comps.vertex_component[v] == 0) << v;
 }
 
 TEST(SearchPaths, PermutedGraphHasTheSameEdgesAndDistances) {
@@ -135,7 +135,7 @@ TEST(SearchPaths, BaseSelectionOnThePermutedGraphIsTheOriginalRenamed) {
   const std::vector<double> areas = vertex_areas(m);
   const Components comps = connected_components(g);
   const std::vector<std::uint64_t> limits(comps.count, 3 * std::uint64_t{g.median_length});
-  const BaseSelection plain = select_bases(g, areas, comps.component, limits);
+  const BaseSelection plain = select_bases(g, areas, comps.vertex_component, limits);
 
   const std::vector<std::uint32_t> new_id = locality_order(g);
   const GeodesicGraph p = permute_graph(g, new_id);
@@ -143,7 +143,7 @@ TEST(SearchPaths, BaseSelectionOnThePermutedGraphIsTheOriginalRenamed) {
   std::vector<std::uint32_t> p_component(areas.size());
   for (std::uint32_t v = 0; v < areas.size(); ++v) {
     p_areas[new_id[v]] = areas[v];
-    p_component[new_id[v]] = comps.component[v];
+    p_component[new_id[v]] = comps.vertex_component[v];
   }
   const BaseSelection renamed = select_bases(p, p_areas, p_component, limits, new_id);
   ASSERT_EQ(renamed.bases.size(), plain.bases.size());
