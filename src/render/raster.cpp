@@ -1,14 +1,12 @@
 #include "render/raster.h"
 
-#include <GL/osmesa.h>
-#include <GL/gl.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <mutex>
 
 #include "common/error.h"
+#include "render/osmesa.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Mesa and fontconfig (under cairo) keep a few kilobytes of process-wide state
@@ -30,11 +28,12 @@ std::mutex& gl_mutex() {
 }
 
 struct ContextGuard {
+  const OsMesaApi& gl;
   OSMesaContext ctx = nullptr;
   ~ContextGuard() {
     if (!ctx) return;
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release the framebuffer before the context
-    OSMesaDestroyContext(ctx);
+    gl.OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release the framebuffer before the context
+    gl.OSMesaDestroyContext(ctx);
   }
 };
 
@@ -64,46 +63,47 @@ Image rasterize(const TriMesh& mesh, const MeshPaint& paint, const Camera& camer
   const int W = camera.width * ss, H = camera.height * ss;
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(W) * H * 4);
 
+  const OsMesaApi& gl = osmesa();  // loads libOSMesa on the first picture; InputError if it cannot
   std::lock_guard lock(gl_mutex());
-  ContextGuard guard;
-  guard.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  ContextGuard guard{gl};
+  guard.ctx = gl.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!guard.ctx) throw Error("render: cannot create an OSMesa context");
-  if (!OSMesaMakeCurrent(guard.ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H)) {
+  if (!gl.OSMesaMakeCurrent(guard.ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H)) {
     throw Error("render: cannot bind the OSMesa buffer");
   }
 
-  glViewport(0, 0, W, H);
-  glClearColor(static_cast<GLfloat>(options.background.r), static_cast<GLfloat>(options.background.g),
+  gl.glViewport(0, 0, W, H);
+  gl.glClearColor(static_cast<GLfloat>(options.background.r), static_cast<GLfloat>(options.background.g),
                static_cast<GLfloat>(options.background.b), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   // Orthographic view: eye x, y are model offsets from the sphere centre
   // along right and up, eye z along toward_viewer (in [-radius, radius]).
   const double half_w = camera.width / 2.0 / camera.pixels_per_unit;
   const double half_h = camera.height / 2.0 / camera.pixels_per_unit;
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glOrtho(-half_w, half_w, -half_h, half_h, -1.05 * camera.radius, 1.05 * camera.radius);
+  gl.glMatrixMode(GL_PROJECTION);
+  gl.glLoadIdentity();
+  gl.glOrtho(-half_w, half_w, -half_h, half_h, -1.05 * camera.radius, 1.05 * camera.radius);
 
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
+  gl.glMatrixMode(GL_MODELVIEW);
+  gl.glLoadIdentity();
   // The light is set in eye space: from the upper left, slightly in front.
   if (options.lighting) {
     const GLfloat light_dir[4] = {-0.35f, 0.45f, 0.82f, 0.0f};
     const GLfloat ambient[4] = {0.32f, 0.32f, 0.32f, 1.0f};
     const GLfloat diffuse[4] = {0.72f, 0.72f, 0.72f, 1.0f};
     const GLfloat none[4] = {0, 0, 0, 1};
-    glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
-    glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-    glLightfv(GL_LIGHT0, GL_SPECULAR, none);
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, none);
+    gl.glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+    gl.glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+    gl.glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    gl.glLightfv(GL_LIGHT0, GL_SPECULAR, none);
+    gl.glLightModelfv(GL_LIGHT_MODEL_AMBIENT, none);
     // Orientation is not relied on (mesh.h): light both sides.
-    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-    glEnable(GL_LIGHT0);
-    glEnable(GL_NORMALIZE);
-    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-    glEnable(GL_COLOR_MATERIAL);
+    gl.glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+    gl.glEnable(GL_LIGHT0);
+    gl.glEnable(GL_NORMALIZE);
+    gl.glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    gl.glEnable(GL_COLOR_MATERIAL);
   }
   const Vec3& r = camera.right;
   const Vec3& u = camera.up;
@@ -111,49 +111,49 @@ Image rasterize(const TriMesh& mesh, const MeshPaint& paint, const Camera& camer
   const Vec3& c = camera.center;
   const GLdouble view[16] = {r[0], u[0], t[0], 0, r[1], u[1], t[1], 0, r[2], u[2], t[2], 0,
                              -dot(r, c), -dot(u, c), -dot(t, c), 1};
-  glLoadMatrixd(view);
+  gl.glLoadMatrixd(view);
 
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glShadeModel(GL_SMOOTH);
+  gl.glEnable(GL_DEPTH_TEST);
+  gl.glDepthFunc(GL_LEQUAL);
+  gl.glShadeModel(GL_SMOOTH);
   // Push the surface back a little so lines on it win the depth test.
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.5f, 2.0f * static_cast<GLfloat>(ss));
-  if (options.lighting) glEnable(GL_LIGHTING);
+  gl.glEnable(GL_POLYGON_OFFSET_FILL);
+  gl.glPolygonOffset(1.5f, 2.0f * static_cast<GLfloat>(ss));
+  if (options.lighting) gl.glEnable(GL_LIGHTING);
 
   const std::vector<Vec3> normals = vertex_normals(mesh);
-  glBegin(GL_TRIANGLES);
+  gl.glBegin(GL_TRIANGLES);
   if (paint.vertex_colors.empty() && paint.triangle_colors.empty()) {
-    glColor3d(options.surface_color.r, options.surface_color.g, options.surface_color.b);
+    gl.glColor3d(options.surface_color.r, options.surface_color.g, options.surface_color.b);
   }
   for (std::size_t i = 0; i < mesh.triangle_count(); ++i) {
     if (!paint.triangle_colors.empty()) {
       const Color& col = paint.triangle_colors[i];
-      glColor3d(col.r, col.g, col.b);
+      gl.glColor3d(col.r, col.g, col.b);
     }
     for (std::uint32_t v : mesh.triangles[i]) {
       if (!paint.vertex_colors.empty()) {
         const Color& col = paint.vertex_colors[v];
-        glColor3d(col.r, col.g, col.b);
+        gl.glColor3d(col.r, col.g, col.b);
       }
-      glNormal3d(normals[v][0], normals[v][1], normals[v][2]);
-      glVertex3d(mesh.positions[v][0], mesh.positions[v][1], mesh.positions[v][2]);
+      gl.glNormal3d(normals[v][0], normals[v][1], normals[v][2]);
+      gl.glVertex3d(mesh.positions[v][0], mesh.positions[v][1], mesh.positions[v][2]);
     }
   }
-  glEnd();
+  gl.glEnd();
 
   if (!paint.lines.empty()) {
-    glDisable(GL_LIGHTING);
-    glLineWidth(static_cast<GLfloat>(std::max(1.0, options.line_width * ss)));
-    glColor3d(paint.line_color.r, paint.line_color.g, paint.line_color.b);
-    glBegin(GL_LINES);
+    gl.glDisable(GL_LIGHTING);
+    gl.glLineWidth(static_cast<GLfloat>(std::max(1.0, options.line_width * ss)));
+    gl.glColor3d(paint.line_color.r, paint.line_color.g, paint.line_color.b);
+    gl.glBegin(GL_LINES);
     for (const auto& seg : paint.lines) {
-      glVertex3d(seg[0][0], seg[0][1], seg[0][2]);
-      glVertex3d(seg[1][0], seg[1][1], seg[1][2]);
+      gl.glVertex3d(seg[0][0], seg[0][1], seg[0][2]);
+      gl.glVertex3d(seg[1][0], seg[1][1], seg[1][2]);
     }
-    glEnd();
+    gl.glEnd();
   }
-  glFinish();
+  gl.glFinish();
 
   // Average ss x ss blocks; OSMesa's rows run bottom to top.
   Image image;

@@ -1,6 +1,6 @@
 #pragma once
-// Off-screen rasterization of a coloured mesh with OSMesa (internal to the
-// render layer; render.h is the public face).
+// Off-screen rasterization of a coloured mesh with OSMesa, which is loaded on
+// first use (osmesa.h). Internal to the render layer; render.h is the public face.
 
 #include <array>
 #include <vector>
@@ -22,7 +22,8 @@ struct MeshPaint {
 };
 
 /// The mesh as seen by `camera`, camera.width x camera.height pixels,
-/// supersampled by options.supersample. Throws Error if OSMesa fails.
+/// supersampled by options.supersample. Throws InputError if libOSMesa cannot
+/// be loaded, Error if OSMesa fails.
 Image rasterize(const TriMesh& mesh, const MeshPaint& paint, const Camera& camera, const RenderOptions& options);
 
 }  // namespace topomatch
