@@ -28,6 +28,10 @@ inline constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::ma
 /// so the distances equal those of exact Dijkstra (paths sum in integers,
 /// there is no rounding). Distances are in GeodesicGraph units.
 ///
+/// The drain loop prefetches the offsets and adjacency of queue entries a
+/// few positions ahead: on graphs beyond the caches the search waits on
+/// those loads, not on arithmetic.
+///
 /// run() keeps labels in 32 bits (half the memory traffic of the inner
 /// loop); a label that would reach 2^32 - 1 makes it redo that search with
 /// 64-bit labels, and stay with them, so the result is exact either way.
@@ -36,13 +40,25 @@ inline constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::ma
 /// Not thread-safe; use one instance per thread. The graph must outlive it.
 class Dijkstra {
 public:
-  explicit Dijkstra(const GeodesicGraph& graph);
+  /// `vector_relax`: on x86-64 CPUs with AVX2 and graphs of at most 65,536
+  /// vertices, unlimited 32-bit searches compare all of a vertex's arcs at
+  /// once (8 per instruction) before relaxing, in arc order, those that
+  /// improve; false keeps the scalar loop. Either way the distances, and the
+  /// sequence of label changes and queue entries, are the same.
+  explicit Dijkstra(const GeodesicGraph& graph, bool vector_relax = true);
 
   /// Single-source search (Steps 1-5). Afterwards distance(v) is the graph
   /// distance from `source`, or kUnreached if v is in another component or
   /// the distance is >= `limit` (labels >= limit are never inserted: the
   /// paper's threshold r). Precondition: source < vertex_count().
   void run(std::uint32_t source, std::uint64_t limit = kNoLimit);
+
+  /// An unlimited run() that does not list the vertices it reaches
+  /// (reached() stays empty), for callers that visit a known dense range:
+  /// the labels must then be forgotten with take_scaled_distances over a range
+  /// holding every reached vertex (the source's component) before any other
+  /// search or clear(). Same distances as run(source).
+  void run_component(std::uint32_t source);
 
   /// Forgets every label (O(reached)).
   void clear();
@@ -61,9 +77,10 @@ public:
     if (narrow_) return dist32_[v] == kUnreached32 ? kUnreached : dist32_[v];
     return dist_.empty() ? kUnreached : dist_[v];
   }
-  /// sum[v] += distance(v) * factor for v in [begin, end), converted to
-  /// double; precondition: the last search reached every vertex of the range.
-  void add_scaled_distances(std::uint32_t begin, std::uint32_t end, double factor, double* sum) const;
+  /// After run_component: sum[v] += distance(v) * factor for v in [begin, end),
+  /// and those labels are forgotten (one pass instead of two). Precondition:
+  /// [begin, end) holds every vertex the search reached.
+  void take_scaled_distances(std::uint32_t begin, std::uint32_t end, double factor, double* sum);
   /// Owner of v's label; meaningful only for reached vertices after propagate().
   std::uint32_t owner(std::uint32_t v) const { return owner_[v]; }
   /// Every vertex with a finite label, in order of first reach.
@@ -74,11 +91,14 @@ public:
 private:
   static constexpr std::uint32_t kUnreached32 = std::numeric_limits<std::uint32_t>::max();
 
-  template <class Label, bool kOwners, bool kLimit>
+  template <class Label, bool kOwners, bool kLimit, bool kTrack = true>
   bool drain(std::uint64_t limit);
+  template <class Label>
+  void seed(std::uint32_t source, bool track);
   void clear_labels();
 
   const GeodesicGraph& graph_;
+  bool vector_relax_ = false;
   int shift_ = 0;
   std::uint64_t longest_ = 0;  // longest edge, in units
   std::uint64_t mask_ = 0;
@@ -86,6 +106,7 @@ private:
   std::size_t pending_ = 0;    // entries in all buckets, stale ones included
   bool narrow_ = false;       // the labels of the last search are in dist32_
   bool force_wide_ = false;   // a 32-bit search overflowed once: stay with 64 bits
+  bool untracked_ = false;    // labels of a run_component not yet taken
   std::vector<std::uint64_t> dist_;    // allocated on first use
   std::vector<std::uint32_t> dist32_;  // allocated on first use
   std::vector<std::uint32_t> owner_;     // allocated by the first add_source

@@ -135,14 +135,13 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
         const double a = result.base_areas[i];
         const std::uint32_t base = ordered_bases[i];
         const std::uint32_t comp = ordered_component[base];
-        search.run(base);
         // An unlimited search reaches exactly its component: one dense range.
-        assert(search.reached().size() == begin[comp + 1] - begin[comp]);
+        search.run_component(base);
         if (!s.component_touched[comp]) {
           s.component_touched[comp] = 1;
           s.touched.push_back(comp);
         }
-        search.add_scaled_distances(begin[comp], begin[comp + 1], a, s.sum.data());
+        search.take_scaled_distances(begin[comp], begin[comp + 1], a, s.sum.data());
       }
     });
     for (std::size_t c = first; c < last; ++c) {  // chunk order

@@ -41,7 +41,7 @@ struct MuResult {
 /// Runs the per-base searches in parallel with oneTBB; the result is the same
 /// bit for bit for any thread count. The searches run on a locality-ordered
 /// copy of the graph (locality_order, permute_graph; docs/performance.md);
-/// this overload frees the original first. Memory: the graph, ~(9 p + 16 p)
+/// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
 /// bytes per vertex for p threads (+8 p after a 64-bit label fallback), and
 /// the result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or

@@ -66,12 +66,19 @@ TEST(SearchPaths, LabelsBeyond32BitsFallBackToExact64BitSearch) {
   fresh.run(end, limit);
   EXPECT_EQ(distances_of(fresh, g.vertex_count()), heap_dijkstra(g, end, limit));
 
-  // add_scaled_distances adds the same values as distance().
+  // run_component overflows 32 bits the same way, on a fresh object (it
+  // does not know what it reached, so it resets every label before redoing
+  // the search), and take_scaled_distances adds the same values as distance().
+  Dijkstra dense(g);
+  dense.run_component(end);
+  EXPECT_EQ(distances_of(dense, g.vertex_count()), from_end);
+  EXPECT_TRUE(dense.reached().empty());
   std::vector<double> sum(g.vertex_count(), 1.0);
-  fresh.run(end);
-  fresh.add_scaled_distances(0, static_cast<std::uint32_t>(g.vertex_count()), 0.5, sum.data());
+  dense.take_scaled_distances(0, static_cast<std::uint32_t>(g.vertex_count()), 0.5, sum.data());
   for (std::uint32_t v = 0; v < g.vertex_count(); ++v)
     ASSERT_EQ(sum[v], 1.0 + static_cast<double>(from_end[v]) * 0.5) << v;
+  dense.run(middle);
+  EXPECT_EQ(distances_of(dense, g.vertex_count()), from_middle);
 }
 
 TEST(SearchPaths, MultiSourceKeepsTheLabelsOfAPrecedingRun) {
