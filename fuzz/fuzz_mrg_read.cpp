@@ -13,8 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto bytes = std::as_bytes(std::span(data, size));
   try {
     topomatch::Mrg mrg = topomatch::decode_mrg(bytes, "fuzz");
-    // Whatever is accepted must encode again to the same bytes.
-    if (topomatch::encode_mrg(mrg, mrg.has_parts()).size() != size) __builtin_trap();
+    // Whatever is accepted must encode again to the same length; version 1
+    // input is written as version 2, 8 bytes (params.denoise) longer.
+    const std::size_t added = data[8] == 1 ? 8 : 0;
+    if (topomatch::encode_mrg(mrg, mrg.has_parts()).size() != size + added) __builtin_trap();
   } catch (const topomatch::InputError&) {
   }
   try {

@@ -58,7 +58,8 @@ nlohmann::json to_json(const DatabaseParams& p) {
             {"base_radius_factor", p.mrg.base_radius_factor},
             {"resample", p.mrg.resample},
             {"resample_factor", p.mrg.resample_factor},
-            {"shortcut_edges", p.mrg.shortcut_edges}}},
+            {"shortcut_edges", p.mrg.shortcut_edges},
+            {"denoise", p.mrg.denoise}}},
           {"d2",
            {{"pairs", p.d2.pairs}, {"bins", p.d2.bins}, {"max_ratio", p.d2.max_ratio}, {"seed", p.d2.seed}}}};
 }
@@ -71,6 +72,7 @@ DatabaseParams params_from_json(const nlohmann::json& j) {
   p.mrg.resample = m.at("resample").get<bool>();
   p.mrg.resample_factor = m.at("resample_factor").get<double>();
   p.mrg.shortcut_edges = m.at("shortcut_edges").get<bool>();
+  p.mrg.denoise = m.value("denoise", 0.0);  // absent in databases written before the option existed
   const auto& d = j.at("d2");
   p.d2.pairs = d.at("pairs").get<std::uint32_t>();
   p.d2.bins = d.at("bins").get<std::uint32_t>();
@@ -452,6 +454,7 @@ std::vector<Entry> Database::load_entries(Descriptor descriptor, std::size_t* mi
     try {
       if (descriptor == Descriptor::mrg) {
         Mrg mrg = decode_mrg(raw[i].mrg, what);
+        if (!(mrg.params == params_.mrg)) throw InputError(what + ": built with other MRG parameters than the database's");
         e.mrg.emplace(mrg, what);
         e.sums = range_sums(*e.mrg);
       } else {

@@ -10,18 +10,17 @@
 
 namespace topomatch {
 
-PipelineOptions pipeline_options_for(const MrgParams& params) {
-  PipelineOptions po;
-  po.rnum = params.rnum;
-  po.base_radius_factor = params.base_radius_factor;
-  po.resample = params.resample;
-  po.resample_factor = params.resample_factor;
-  po.shortcut_edges = params.shortcut_edges;
-  po.keep_parts = false;
-  if (!(mrg_params(po) == params))
-    throw DatabaseError("the database's MRG parameters cannot be reproduced by this version's pipeline options");
-  return po;
+namespace {
+
+PipelineOptions database_pipeline_options(const MrgParams& params) {
+  try {
+    return pipeline_options_for(params);
+  } catch (const InputError& e) {
+    throw DatabaseError(std::string("the database's ") + e.what());
+  }
 }
+
+}  // namespace
 
 Query resolve_query(const std::string& text, std::span<const Entry> entries, Descriptor descriptor,
                     const DatabaseParams& params, std::string* label) {
@@ -37,14 +36,15 @@ Query resolve_query(const std::string& text, std::span<const Entry> entries, Des
         throw InputError(fmt::format("{}: an MRG file can only be searched with --descriptor mrg", text));
       Mrg mrg = load_mrg(path);
       if (!(mrg.params == params.mrg))
-        throw InputError(fmt::format("{}: MRG built with other parameters than the database's (rnum {} vs {})", text,
-                                     mrg.params.rnum, params.mrg.rnum));
+        throw InputError(fmt::format("{}: MRG built with other parameters than the database's (rnum {} vs {}, "
+                                     "denoise {} vs {})",
+                                     text, mrg.params.rnum, params.mrg.rnum, mrg.params.denoise, params.mrg.denoise));
       q.mrg.emplace(mrg, text);
       q.sums = range_sums(*q.mrg);
       return q;
     }
     if (descriptor == Descriptor::mrg) {
-      PipelineResult built = build_mrg_from_file(path, pipeline_options_for(params.mrg));
+      PipelineResult built = build_mrg_from_file(path, database_pipeline_options(params.mrg));
       q.mrg.emplace(built.mrg, text);
       q.sums = range_sums(*q.mrg);
     } else {

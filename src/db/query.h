@@ -12,11 +12,6 @@
 
 namespace topomatch {
 
-/// Pipeline options that reproduce `params` (mrg_params of the result equals
-/// params; other options at their defaults, keep_parts off). Throws
-/// DatabaseError if no options do.
-PipelineOptions pipeline_options_for(const MrgParams& params);
-
 /// The query for `text` against `entries` of a database built with `params`:
 /// - an existing file: an MRG file (.tmrg, .json or by content; MRG descriptor
 ///   only, its params must equal the database's) or a mesh, whose MRG or D2 is
@@ -24,7 +19,8 @@ PipelineOptions pipeline_options_for(const MrgParams& params);
 /// - otherwise the name of a model in `entries`.
 /// `*label` (if given) receives the file path or "name (path)". Throws
 /// InputError if the text is neither, if a name is ambiguous (naming the
-/// paths), or if the file cannot be used.
+/// paths), or if the file cannot be used; DatabaseError if the database's MRG
+/// parameters cannot be reproduced (reeb's pipeline_options_for).
 Query resolve_query(const std::string& text, std::span<const Entry> entries, Descriptor descriptor,
                     const DatabaseParams& params, std::string* label = nullptr);
 

@@ -62,6 +62,7 @@ struct MrgParams {
   bool resample = true;
   double resample_factor = 0.0;       ///< p = factor * r; recorded by the pipeline
   bool shortcut_edges = true;
+  double denoise = 0.0;               ///< denoising scale / r before resampling; 0 = off (not in the paper)
   friend bool operator==(const MrgParams&, const MrgParams&) = default;
 };
 

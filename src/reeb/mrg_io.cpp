@@ -1,6 +1,7 @@
 #include "reeb/mrg_io.h"
 
 #include <bit>
+#include <cmath>
 #include <cctype>
 #include <cstring>
 #include <fstream>
@@ -18,7 +19,7 @@ namespace {
 
 constexpr std::uint32_t flag_parts = 1;
 constexpr std::string_view json_format_tag = "topomatch-mrg";
-constexpr std::uint32_t json_format_version = 1;
+constexpr std::uint32_t json_format_version = 2;  // 2 added params.denoise; 1 is still read (denoise 0)
 
 std::uint32_t crc32_of(std::span<const std::byte> bytes) {
   uLong crc = crc32_z(0L, Z_NULL, 0);
@@ -235,6 +236,15 @@ bool has_json_extension(const std::filesystem::path& path) {
 
 }  // namespace
 
+nlohmann::ordered_json mrg_params_to_json(const MrgParams& p) {
+  return {{"rnum", p.rnum},
+          {"base_radius_factor", p.base_radius_factor},
+          {"resample", p.resample},
+          {"resample_factor", p.resample_factor},
+          {"shortcut_edges", p.shortcut_edges},
+          {"denoise", p.denoise}};
+}
+
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {
   validate_mrg(mrg, "MRG to encode");
   const bool parts = with_parts && mrg.has_parts();
@@ -247,6 +257,7 @@ std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {
   w.u8(mrg.params.resample ? 1 : 0);
   w.f64(mrg.params.resample_factor);
   w.u8(mrg.params.shortcut_edges ? 1 : 0);
+  w.f64(mrg.params.denoise);
   const MeshStats& s = mrg.stats;
   for (std::uint64_t v : {s.vertices, s.triangles, s.vertices_resampled, s.dropped_triangles, s.welded_vertices,
                           s.shortcut_edges, s.base_vertices, s.components})
@@ -288,8 +299,8 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
   if (bytes.size() < mrg_magic.size() + 4 + 4) r.fail("truncated header");
   Reader head(bytes.subspan(mrg_magic.size()), what);
   const std::uint32_t version = head.u32("version");
-  if (version != mrg_format_version)
-    r.fail(fmt::format("unsupported binary MRG version {} (this build reads {})", version, mrg_format_version));
+  if (version != mrg_format_version && version != 1)
+    r.fail(fmt::format("unsupported binary MRG version {} (this build reads 1 to {})", version, mrg_format_version));
   const std::size_t body = bytes.size() - 4;
   if (body < mrg_magic.size() + 8) r.fail("truncated header");
   Reader trailer(bytes.subspan(body), what);
@@ -313,6 +324,11 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
   mrg.params.resample = in.boolean("resample");
   mrg.params.resample_factor = in.f64("resample_factor");
   mrg.params.shortcut_edges = in.boolean("shortcut_edges");
+  if (version >= 2) {
+    mrg.params.denoise = in.f64("denoise");
+    if (!(mrg.params.denoise >= 0) || !std::isfinite(mrg.params.denoise))
+      in.fail(fmt::format("denoise {} is not finite and >= 0", mrg.params.denoise));
+  }
   MeshStats& s = mrg.stats;
   for (std::uint64_t* v : {&s.vertices, &s.triangles, &s.vertices_resampled, &s.dropped_triangles,
                            &s.welded_vertices, &s.shortcut_edges, &s.base_vertices, &s.components})
@@ -357,11 +373,7 @@ std::string mrg_to_json(const Mrg& mrg, bool with_parts, int indent) {
   ojson j;
   j["format"] = json_format_tag;
   j["version"] = json_format_version;
-  j["params"] = {{"rnum", mrg.params.rnum},
-                 {"base_radius_factor", mrg.params.base_radius_factor},
-                 {"resample", mrg.params.resample},
-                 {"resample_factor", mrg.params.resample_factor},
-                 {"shortcut_edges", mrg.params.shortcut_edges}};
+  j["params"] = mrg_params_to_json(mrg.params);
   const MeshStats& s = mrg.stats;
   j["stats"] = {{"vertices", s.vertices},
                 {"triangles", s.triangles},
@@ -412,8 +424,8 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
     if (!format.is_string() || format.get<std::string>() != json_format_tag)
       r.fail("not a topomatch MRG (\"format\" is not \"topomatch-mrg\")");
     const std::uint64_t version = r.u64(j, "version", "MRG");
-    if (version != json_format_version)
-      r.fail(fmt::format("unsupported JSON MRG version {} (this build reads {})", version, json_format_version));
+    if (version != json_format_version && version != 1)
+      r.fail(fmt::format("unsupported JSON MRG version {} (this build reads 1 to {})", version, json_format_version));
     Mrg mrg;
     const ojson& params = r.field(j, "params", "MRG");
     mrg.params.rnum = r.u32(params, "rnum", "params");
@@ -423,6 +435,11 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
     mrg.params.resample = r.boolean(params, "resample", "params");
     mrg.params.resample_factor = r.f64(params, "resample_factor", "params");
     mrg.params.shortcut_edges = r.boolean(params, "shortcut_edges", "params");
+    if (version >= 2) {
+      mrg.params.denoise = r.f64(params, "denoise", "params");
+      if (!(mrg.params.denoise >= 0) || !std::isfinite(mrg.params.denoise))
+        r.fail(fmt::format("params.denoise {} is not finite and >= 0", mrg.params.denoise));
+    }
     const ojson& stats = r.field(j, "stats", "MRG");
     MeshStats& s = mrg.stats;
     s.vertices = r.u64(stats, "vertices", "stats");

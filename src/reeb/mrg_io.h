@@ -11,12 +11,16 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "reeb/mrg.h"
 
 namespace topomatch {
 
-/// Binary format version written by encode_mrg and the only one read.
-inline constexpr std::uint32_t mrg_format_version = 1;
+/// Binary format version written by encode_mrg. Version 2 added
+/// params.denoise after shortcut_edges; decode_mrg also reads version 1
+/// (denoise 0). The JSON format has the same versions.
+inline constexpr std::uint32_t mrg_format_version = 2;
 
 /// The 8 bytes every binary MRG file starts with.
 inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
@@ -27,18 +31,24 @@ inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
 /// `mrg` fails validate_mrg.
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts = true);
 
-/// Inverse of encode_mrg. Throws InputError("<what>: <reason>") on a wrong
-/// magic, unsupported version, checksum mismatch, truncation, a count larger
+/// Inverse of encode_mrg (versions 1 and 2). Throws InputError("<what>: <reason>") on a wrong
+/// magic, unsupported version, a negative or non-finite denoise, checksum mismatch, truncation, a count larger
 /// than the remaining bytes, or any validate_mrg violation.
 Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what = "MRG");
 
-/// JSON text {"format": "topomatch-mrg", "version": 1, "params", "stats",
+/// MrgParams as the JSON object mrg_to_json writes under "params" (also used
+/// by the CLI): {"rnum", "base_radius_factor", "resample", "resample_factor",
+/// "shortcut_edges", "denoise"}.
+nlohmann::ordered_json mrg_params_to_json(const MrgParams& params);
+
+/// JSON text {"format": "topomatch-mrg", "version": 2, "params", "stats",
 /// "levels": [{"level", "nodes": [...]}], "edges", "cross_edges", "parts"?}.
 /// indent < 0 gives one line. Doubles round-trip bit-exactly. Throws
 /// InputError if `mrg` fails validate_mrg.
 std::string mrg_to_json(const Mrg& mrg, bool with_parts = true, int indent = -1);
 
-/// Inverse of mrg_to_json. Throws InputError("<what>: <reason>") on malformed
+/// Inverse of mrg_to_json; also reads version 1 (no params.denoise: 0).
+/// Throws InputError("<what>: <reason>") on malformed
 /// JSON, a wrong format tag or version, a missing or mistyped field, an id
 /// out of range, or any validate_mrg violation.
 Mrg mrg_from_json(std::string_view text, const std::string& what = "MRG");

@@ -8,6 +8,7 @@
 #include "mesh/io.h"
 #include "mesh/resample.h"
 #include "mesh/shortcut.h"
+#include "mesh/smooth.h"
 #include "reeb/build.h"
 
 namespace topomatch {
@@ -19,7 +20,22 @@ MrgParams mrg_params(const PipelineOptions& options) {
   p.resample = options.resample;
   p.resample_factor = options.resample ? options.resample_factor : 0.0;
   p.shortcut_edges = options.shortcut_edges;
+  p.denoise = options.denoise;
   return p;
+}
+
+PipelineOptions pipeline_options_for(const MrgParams& params) {
+  PipelineOptions po;
+  po.rnum = params.rnum;
+  po.base_radius_factor = params.base_radius_factor;
+  po.resample = params.resample;
+  po.resample_factor = params.resample_factor;
+  po.shortcut_edges = params.shortcut_edges;
+  po.denoise = params.denoise;
+  po.keep_parts = false;
+  if (!(mrg_params(po) == params))
+    throw InputError("MRG parameters that this version's pipeline options cannot reproduce");
+  return po;
 }
 
 namespace {
@@ -27,6 +43,8 @@ namespace {
 PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTimes times) {
   if (options.rnum < 1 || options.rnum > 16) throw InputError("rnum must be between 1 and 16");
   if (!(options.base_radius_factor > 0)) throw InputError("base radius factor must be positive");
+  if (!(options.denoise >= 0) || !std::isfinite(options.denoise))
+    throw InputError("denoise scale must be finite and >= 0");
   Stopwatch watch;
   PipelineResult result;
   MeshStats& stats = result.mrg.stats;
@@ -40,8 +58,15 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
   stats.area = surface_area(cleaned.mesh);
   times.add("clean", watch.lap());
 
-  const double radius = std::sqrt(options.base_radius_factor * stats.area);
+  double radius = std::sqrt(options.base_radius_factor * stats.area);
   TriMesh mesh = std::move(cleaned.mesh);
+  if (options.denoise > 0) {
+    SmoothOptions smooth_options;
+    smooth_options.scale = options.denoise * radius;
+    mesh = smooth_mesh(mesh, smooth_options).mesh;
+    radius = std::sqrt(options.base_radius_factor * surface_area(mesh));
+    times.add("denoise", watch.lap());
+  }
   if (options.resample) {
     ResampleOptions resample_options;
     resample_options.max_edge_length = options.resample_factor * radius;

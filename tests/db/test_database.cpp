@@ -234,3 +234,53 @@ TEST(Database, ReaderSeesCommittedRowsWhileAWriterIsOpen) {
 
 }  // namespace
 }  // namespace topomatch
+
+namespace topomatch {
+namespace {
+
+TEST(Database, DenoiseIsPartOfTheParameters) {
+  auto dir = testing::scratch_dir();
+  auto path = dir / "t.db";
+  make_database(path, 2);
+  DatabaseParams denoised;
+  denoised.mrg.denoise = 0.25;
+  ASSERT_NE(denoised, DatabaseParams{});
+  try {
+    Database::open_for_writing(path, denoised, false);
+    FAIL();
+  } catch (const DatabaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"denoise\":0.25"), std::string::npos) << e.what();
+  }
+  { Database db = Database::open_for_writing(path, denoised, true); }
+  EXPECT_EQ(Database::open(path).params().mrg.denoise, 0.25);
+  // A model whose MRG was built without the option cannot enter a search of this database.
+  { Database::open_for_writing(path, denoised, false).put(synthetic_record(1)); }
+  EXPECT_THROW(Database::open(path).load_entries(Descriptor::mrg), DatabaseError);
+}
+
+TEST(Database, MetaWithoutDenoiseReadsAsOff) {
+  // Databases written before the option existed have no "denoise" in meta.params.
+  auto dir = testing::scratch_dir();
+  auto path = dir / "old.db";
+  make_database(path, 2);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &h), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(h, "SELECT value FROM meta WHERE key = 'params'", -1, &s, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+  std::string params = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
+  const std::string field = ",\"denoise\":0.0";
+  const auto at = params.find(field);
+  ASSERT_NE(at, std::string::npos) << params;
+  params.erase(at, field.size());
+  const std::string sql = "UPDATE meta SET value = '" + params + "' WHERE key = 'params'";
+  ASSERT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(h);
+  Database db = Database::open(path);
+  EXPECT_EQ(db.params(), DatabaseParams{});
+  EXPECT_EQ(db.load_entries(Descriptor::mrg).size(), 2u);
+}
+
+}  // namespace
+}  // namespace topomatch

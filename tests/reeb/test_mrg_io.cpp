@@ -35,6 +35,7 @@ Mrg sample_mrg() {
   mrg.stats.shortcut_edges = 11;
   mrg.stats.base_vertices = 150;
   mrg.stats.components = 1;
+  mrg.params.denoise = 0.1 + 0.2;  // 0.30000000000000004, not a short decimal
   return mrg;
 }
 
@@ -46,6 +47,7 @@ void expect_identical(const Mrg& x, const Mrg& y, bool parts) {
   EXPECT_EQ(x.params.resample, y.params.resample);
   EXPECT_TRUE(same_bits(x.params.resample_factor, y.params.resample_factor));
   EXPECT_EQ(x.params.shortcut_edges, y.params.shortcut_edges);
+  EXPECT_TRUE(same_bits(x.params.denoise, y.params.denoise));
   EXPECT_EQ(x.stats, y.stats);
   EXPECT_TRUE(same_bits(x.stats.area, y.stats.area));
   ASSERT_EQ(x.nodes.size(), y.nodes.size());
@@ -90,8 +92,8 @@ void fix_crc(std::vector<std::byte>& b) {
 }
 
 // Offsets of the layout in docs/mrg.md.
-constexpr std::size_t off_version = 8, off_flags = 12, off_rnum = 16, off_resample = 28;
-constexpr std::size_t off_levels = 110;
+constexpr std::size_t off_version = 8, off_flags = 12, off_rnum = 16, off_resample = 28, off_denoise = 38;
+constexpr std::size_t off_levels = 118;
 constexpr std::size_t off_node_count = off_levels + 4 * (rnum + 1);
 constexpr std::size_t off_nodes = off_node_count + 4;
 constexpr std::size_t node_size = 48;
@@ -117,6 +119,34 @@ TEST(MrgBinary, RoundTripIsBitExact) {
   EXPECT_LT(encode_mrg(mrg, false).size(), encode_mrg(mrg, true).size());
 }
 
+// Version 1 (before params.denoise): the same layout without the 8 bytes at
+// off_denoise. Written here by cutting them out of a version 2 encoding.
+std::vector<std::byte> as_version_1(std::vector<std::byte> bytes) {
+  bytes.erase(bytes.begin() + off_denoise, bytes.begin() + off_denoise + 8);
+  put_u32(bytes, off_version, 1);
+  fix_crc(bytes);
+  return bytes;
+}
+
+TEST(MrgBinary, ReadsVersion1WithDenoiseOff) {
+  Mrg mrg = sample_mrg();
+  mrg.params.denoise = 0;
+  for (bool parts : {true, false}) {
+    const auto v2 = encode_mrg(mrg, parts);
+    const auto v1 = as_version_1(v2);
+    ASSERT_EQ(v1.size() + 8, v2.size());
+    const Mrg read = decode_mrg(v1, "old.tmrg");
+    expect_identical(mrg, read, parts);
+    EXPECT_EQ(read.params.denoise, 0.0);
+    EXPECT_EQ(encode_mrg(read, parts), v2);  // written again as version 2
+  }
+  // A version 1 file with the denoise bytes left in is rejected (8 unexpected bytes).
+  auto bad = encode_mrg(mrg, false);
+  put_u32(bad, off_version, 1);
+  fix_crc(bad);
+  expect_rejected(bad, "version 1 with a denoise field");
+}
+
 TEST(MrgBinary, SameInputGivesSameBytes) {
   EXPECT_EQ(encode_mrg(sample_mrg()), encode_mrg(sample_mrg()));
 }
@@ -125,7 +155,11 @@ TEST(MrgBinary, LayoutMatchesDocumentation) {
   const Mrg mrg = sample_mrg();
   const auto bytes = encode_mrg(mrg, false);
   EXPECT_EQ(std::memcmp(bytes.data(), "TMRG\r\n\x1a\n", 8), 0);
-  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), mrg_format_version);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), 2u);
+  EXPECT_EQ(mrg_format_version, 2u);
+  std::uint64_t denoise_bits = 0;
+  for (int i = 0; i < 8; ++i) denoise_bits |= std::uint64_t{static_cast<std::uint8_t>(bytes[off_denoise + i])} << (8 * i);
+  EXPECT_TRUE(same_bits(std::bit_cast<double>(denoise_bits), mrg.params.denoise));
   EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_rnum]), rnum);
   EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_node_count]), mrg.nodes.size() & 0xFF);
   EXPECT_EQ(bytes.size(), off_edge_count(mrg) + 4 + 8 * mrg.edges.size() + 4 + 8 * mrg.cross_edges.size() + 4);
@@ -154,9 +188,15 @@ TEST(MrgBinary, RejectsBadHeaderFields) {
   expect_rejected(bad, "wrong magic");
   for (bool crc : {false, true}) {
     bad = good;
-    put_u32(bad, off_version, 2);
+    put_u32(bad, off_version, 3);
     if (crc) fix_crc(bad);
-    expect_rejected(bad, "version 2");
+    expect_rejected(bad, "version 3");
+  }
+  for (double d : {-0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    bad = good;
+    put_u64(bad, off_denoise, std::bit_cast<std::uint64_t>(d));
+    fix_crc(bad);
+    expect_rejected(bad, "denoise " + std::to_string(d));
   }
   bad = good;
   put_u32(bad, off_flags, 0x3);
@@ -248,8 +288,23 @@ TEST(MrgJson, RoundTripIsBitExact) {
   for (bool parts : {true, false})
     for (int indent : {-1, 2}) expect_identical(mrg, mrg_from_json(mrg_to_json(mrg, parts, indent)), parts);
   const std::string text = mrg_to_json(mrg, false);
-  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":1,", 0), 0u) << text.substr(0, 60);
+  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":2,", 0), 0u) << text.substr(0, 60);
   EXPECT_EQ(text.find("\"parts\""), std::string::npos);
+  EXPECT_NE(text.find("\"shortcut_edges\":true,\"denoise\":0.30000000000000004}"), std::string::npos) << text;
+}
+
+TEST(MrgJson, ReadsVersion1WithDenoiseOff) {
+  Mrg mrg = sample_mrg();
+  std::string text = mrg_to_json(mrg, true);
+  replace_once(text, "\"version\":2", "\"version\":1");
+  replace_once(text, ",\"denoise\":0.30000000000000004", "");
+  const Mrg read = mrg_from_json(text, "old.json");
+  EXPECT_EQ(read.params.denoise, 0.0);
+  mrg.params.denoise = 0;
+  expect_identical(mrg, read, true);
+  // Version 2 requires the field.
+  replace_once(text, "\"version\":1", "\"version\":2");
+  expect_json_rejected(text, "version 2 without denoise");
 }
 
 TEST(MrgJson, RejectsCorruptDocuments) {
@@ -257,8 +312,11 @@ TEST(MrgJson, RejectsCorruptDocuments) {
   for (std::size_t n = 0; n < good.size(); n += good.size() / 17 + 1) expect_json_rejected(good.substr(0, n), "truncated");
   const std::vector<std::pair<std::string, std::string>> edits = {
       {"\"format\":\"topomatch-mrg\"", "\"format\":\"something-else\""},
-      {"\"version\":1", "\"version\":2"},
-      {"\"version\":1", "\"version\":\"1\""},
+      {"\"version\":2", "\"version\":3"},
+      {"\"version\":2", "\"version\":0"},
+      {"\"version\":2", "\"version\":\"2\""},
+      {"\"denoise\":0.30000000000000004", "\"denoise\":-0.3"},
+      {"\"denoise\":0.30000000000000004", "\"denoise\":\"0.3\""},
       {"\"rnum\":5", "\"rnum\":-5"},
       {"\"rnum\":5", "\"rnum\":4"},
       {"\"rnum\":5", "\"rnum\":99999999999"},

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/error.h"
 #include "mesh/generate.h"
+#include "mesh/modify.h"
 #include "reeb/pipeline.h"
 
 namespace topomatch {
@@ -136,6 +138,59 @@ TEST(Pipeline, RejectsMeshWithoutArea) {
   flat.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   flat.triangles = {{0, 1, 2}};
   EXPECT_THROW(build_mrg_from_mesh(flat), InputError);
+}
+
+TEST(Pipeline, OptionsAndParamsAreInverse) {
+  PipelineOptions paper;
+  EXPECT_EQ(mrg_params(paper).denoise, 0.0);
+  PipelineOptions other;
+  other.rnum = 5;
+  other.denoise = 0.25;
+  other.shortcut_edges = false;
+  PipelineOptions no_resample;
+  no_resample.resample = false;
+  for (const PipelineOptions& o : {paper, other, no_resample}) {
+    const PipelineOptions back = pipeline_options_for(mrg_params(o));
+    EXPECT_EQ(mrg_params(back), mrg_params(o));
+    EXPECT_EQ(back.denoise, o.denoise);
+    EXPECT_FALSE(back.keep_parts);
+  }
+  MrgParams impossible = mrg_params(no_resample);
+  impossible.resample_factor = 0.5;  // a factor without resampling
+  EXPECT_THROW(pipeline_options_for(impossible), InputError);
+}
+
+TEST(Pipeline, DenoiseIsRecordedAndRejectsBadValues) {
+  PipelineOptions o;
+  o.denoise = 0.25;
+  const PipelineResult r = build_mrg_from_mesh(make_icosphere(3), o);
+  EXPECT_EQ(r.mrg.params.denoise, 0.25);
+  EXPECT_EQ(r.mrg.node_count(), 7u);  // still a sphere
+  for (double bad : {-0.1, std::nan("")}) {
+    o.denoise = bad;
+    EXPECT_THROW(build_mrg_from_mesh(make_icosphere(2), o), InputError);
+  }
+}
+
+// Mean |mu_n difference| at common vertices between a clean mesh and its
+// noisy copy, both built with `denoise` (no resampling, so vertices are shared).
+double mean_mu_difference(const TriMesh& clean, const TriMesh& noisy, double denoise) {
+  PipelineOptions options;
+  options.resample = false;
+  options.denoise = denoise;
+  const Mrg a = build_mrg_from_mesh(clean, options).mrg, b = build_mrg_from_mesh(noisy, options).mrg;
+  double sum = 0;
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v) sum += std::abs(a.vertex_mu_n[v] - b.vertex_mu_n[v]);
+  return sum / static_cast<double>(clean.vertex_count());
+}
+
+TEST(Pipeline, DenoiseBringsNoisyMuBackTowardsTheClean) {
+  const TriMesh limbs = make_limbs(4);
+  const double r = std::sqrt(0.005 * surface_area(limbs));
+  const TriMesh noisy = add_gaussian_noise(limbs, 0.1 * r, 11);  // like beast in Table 1 (docs/table1.md)
+  const double off = mean_mu_difference(limbs, noisy, 0.0), on = mean_mu_difference(limbs, noisy, 0.25);
+  std::printf("mean |mu_n difference| clean vs noisy: %.4f without denoising, %.4f with 0.25\n", off, on);
+  EXPECT_LT(on, 0.6 * off);
 }
 
 }  // namespace
