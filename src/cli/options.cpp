@@ -23,6 +23,10 @@ void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options) {
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
   cmd.add_flag("!--no-shortcuts", options.shortcut_edges, "Do not add short-cut edges (Figure 6)");
+  cmd.add_option("--denoise", options.denoise,
+                 "Denoise before resampling (not in the paper): curvature flow with length scale X * r; 0 = off")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
 }
 
 bool is_mrg_path(const std::string& path) {
@@ -55,13 +59,7 @@ nlohmann::json to_json(const MeshStats& s) {
           {"area", s.area}};
 }
 
-nlohmann::json to_json(const MrgParams& p) {
-  return {{"rnum", p.rnum},
-          {"base_radius_factor", p.base_radius_factor},
-          {"resample", p.resample},
-          {"resample_factor", p.resample_factor},
-          {"shortcut_edges", p.shortcut_edges}};
-}
+nlohmann::json to_json(const MrgParams& p) { return nlohmann::json(mrg_params_to_json(p)); }
 
 Progress::Progress(std::string label, std::size_t total)
     : label_(std::move(label)),

@@ -17,7 +17,7 @@
 namespace topomatch::cli {
 
 /// Adds --rnum, --base-radius, --no-resample, --resample-factor, --no-shortcuts,
-/// each defaulting to the paper's values held in `options`.
+/// --denoise, each defaulting to the paper's values held in `options`.
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
 
 /// True if `path` names an MRG file (by extension .tmrg or .json, or by content).
@@ -28,7 +28,7 @@ Mrg mrg_of(const std::string& path, const PipelineOptions& options);
 
 nlohmann::json to_json(const StageTimes& times);
 nlohmann::json to_json(const MeshStats& stats);
-nlohmann::json to_json(const MrgParams& params);
+nlohmann::json to_json(const MrgParams& params);  ///< reeb/mrg_io.h's mrg_params_to_json
 
 /// Prints "done/total, rate, time left" on stderr, only when stderr is a terminal.
 class Progress {
