@@ -65,17 +65,19 @@ BENCHMARK(BM_MuIcosphere)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()->UseRealTime();
 
-// One full search from each of 150 sources: bucket queue (0) or binary heap (1).
+// One full search from each of 150 sources: bucket queue (0), binary heap
+// (1), bucket queue with the scalar arc loop only (2; 0 compares a vertex's
+// arcs with AVX2 where the CPU has it).
 void BM_DijkstraQueue(benchmark::State& state) {
   const Input& in = icosphere(5);
   const GeodesicGraph graph = build_geodesic_graph(in.mesh, in.shortcuts);
-  Dijkstra search(graph);
+  Dijkstra search(graph, state.range(0) != 2);
   const auto n = static_cast<std::uint32_t>(graph.vertex_count());
   for (auto _ : state) {
     std::uint64_t sum = 0;
     for (std::uint32_t i = 0; i < 150; ++i) {
       const std::uint32_t s = static_cast<std::uint32_t>((std::uint64_t{i} * 7919) % n);
-      if (state.range(0) == 0) {
+      if (state.range(0) != 1) {
         search.run(s);
         sum += search.distance(n - 1);
       } else {
@@ -86,7 +88,7 @@ void BM_DijkstraQueue(benchmark::State& state) {
   }
   state.counters["vertices"] = double(n);
 }
-BENCHMARK(BM_DijkstraQueue)->Arg(0)->Arg(1)->ArgName("heap")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DijkstraQueue)->Arg(0)->Arg(1)->Arg(2)->ArgName("queue")->Unit(benchmark::kMillisecond);
 
 // Every mesh of ../shared/data/models and the first 20 of watertight-train,
 // with short-cut edges, as the pipeline runs it (without cleaning).
