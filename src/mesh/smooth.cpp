@@ -24,7 +24,7 @@ struct Topology {
   std::vector<std::uint32_t> row;           // size n + 1
   std::vector<std::uint32_t> col;           // neighbours, sorted per row
   std::vector<std::array<std::uint32_t, 6>> slots;  // per triangle: (j->l, l->j) for the edge opposite each corner
-  std::vector<char> border;                 // on a boundary or non-manifold edge, or in no triangle
+  std::vector<char> unused;                 // in no triangle
 };
 
 std::uint32_t slot_of(const Topology& t, std::uint32_t u, std::uint32_t v) {
@@ -42,15 +42,14 @@ Topology topology_of(const TriMesh& mesh) {
     for (int k = 0; k < 3; ++k) edges.emplace_back(std::minmax(tri[k], tri[(k + 1) % 3]));
   }
   std::sort(edges.begin(), edges.end());
-  t.border.assign(n, 1);
+  t.unused.assign(n, 1);
   for (const Triangle& tri : t.triangles)
-    for (std::uint32_t v : tri) t.border[v] = 0;
+    for (std::uint32_t v : tri) t.unused[v] = 0;
   std::vector<std::uint32_t> degree(n, 0);
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j] == edges[i]) ++j;
     const auto [a, b] = edges[i];
-    if (j - i != 2) t.border[a] = t.border[b] = 1;
     ++degree[a];
     ++degree[b];
     i = j;
@@ -154,7 +153,7 @@ SmoothResult smooth_mesh(const TriMesh& mesh, const SmoothOptions& options) {
   SmoothResult result;
   result.mesh = mesh;
   const Topology topo = topology_of(mesh);
-  result.fixed_vertices = static_cast<std::size_t>(std::count(topo.border.begin(), topo.border.end(), 1));
+  result.fixed_vertices = static_cast<std::size_t>(std::count(topo.unused.begin(), topo.unused.end(), 1));
   if (options.scale == 0 || topo.triangles.empty()) {
     result.fixed_vertices = n;
     return result;
@@ -190,7 +189,7 @@ SmoothResult smooth_mesh(const TriMesh& mesh, const SmoothOptions& options) {
     s.off.resize(stiffness.size());
     held = 0;
     for (std::size_t v = 0; v < n; ++v) {
-      s.free[v] = !topo.border[v] && mass[v] > 0;
+      s.free[v] = !topo.unused[v] && mass[v] > 0;
       held += !s.free[v];
     }
     for (std::size_t v = 0; v < n; ++v) {

@@ -22,7 +22,7 @@ struct SmoothOptions {
 
 struct SmoothResult {
   TriMesh mesh;                     ///< same triangles, moved positions
-  std::size_t fixed_vertices = 0;   ///< vertices that were held in place (see below)
+  std::size_t fixed_vertices = 0;   ///< vertices held in place at the last step (see below)
   std::size_t solver_iterations = 0;  ///< conjugate-gradient iterations, all steps and coordinates
 };
 
@@ -37,10 +37,13 @@ struct SmoothResult {
 /// tessellation. Uniform shrinking is not undone (MRG construction does not
 /// depend on scale); parts thinner than about scale shrink relatively more.
 ///
-/// Held in place: vertices on a boundary or non-manifold edge (so an open
-/// surface does not contract from its border), vertices of no triangle, and
-/// vertices whose incident triangles all have zero area. Triangles with a
-/// repeated index or zero area (|cross| <= 1e-12 longest edge^2) add nothing.
+/// Boundary and non-manifold edges need nothing special (the stiffness matrix
+/// sums over whatever triangles hold an edge; a border gets the natural
+/// boundary condition, so an open surface's rim moves in by about scale in
+/// its tangent plane, and a tiny hole left by a simplifier does not become a
+/// spike). Held in place: vertices of no triangle, and vertices whose
+/// incident triangles all have zero area. Triangles with a repeated index or
+/// zero area (|cross| <= 1e-12 longest edge^2) add nothing.
 /// Sizes: result.mesh has the input's vertex count and triangles. Memory and
 /// time O(vertices + triangles) per CG iteration; deterministic and sequential.
 /// Throws InputError if scale is negative or not finite, steps is 0 or above

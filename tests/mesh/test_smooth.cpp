@@ -79,33 +79,37 @@ TEST(Smooth, NoisySphereGetsCloserToTheSphere) {
   EXPECT_EQ(r.mesh.triangles, noisy.triangles);
 }
 
-TEST(Smooth, FlatRegionDoesNotMove) {
+TEST(Smooth, FlatRegionStaysInItsPlane) {
   // Irregular triangles in a tilted plane: the cotangent Laplacian of a linear
-  // function is zero, so nothing moves (an umbrella operator would move the
-  // interior vertices inside the plane).
+  // function vanishes inside, so interior vertices away from the rim do not
+  // move (an umbrella operator would move them inside the plane); the rim
+  // (natural boundary condition) moves inside the plane only.
   const Vec3 u{0.8, 0.6, 0.0}, v{-0.36, 0.48, 0.8}, origin{3, -2, 5};
-  const TriMesh plane = jittered_plane(12, origin, u, v);
-  const SmoothResult r = smooth(plane, 5.0);
-  EXPECT_EQ(r.fixed_vertices, 4u * 12u);  // the border
-  double moved = 0;
-  for (std::size_t i = 0; i < plane.vertex_count(); ++i)
-    moved = std::max(moved, distance(plane.positions[i], r.mesh.positions[i]));
-  EXPECT_LT(moved, 1e-9);
+  const Vec3 normal = cross(u, v);
+  const TriMesh plane = jittered_plane(24, origin, u, v);
+  const SmoothResult r = smooth(plane, 1.0);
+  EXPECT_EQ(r.fixed_vertices, 0u);
+  double off_plane = 0, centre_moved = 0, rim_moved = 0;
+  for (std::size_t k = 0; k < plane.vertex_count(); ++k) {
+    off_plane = std::max(off_plane, std::abs(dot(r.mesh.positions[k] - origin, normal)));
+    const std::size_t i = k / 25, j = k % 25;
+    const double moved = distance(plane.positions[k], r.mesh.positions[k]);
+    if (i >= 8 && i <= 16 && j >= 8 && j <= 16) centre_moved = std::max(centre_moved, moved);
+    if (i == 0 || i == 24 || j == 0 || j == 24) rim_moved = std::max(rim_moved, moved);
+  }
+  EXPECT_LT(off_plane, 1e-9);
+  EXPECT_LT(centre_moved, 1e-3);
+  EXPECT_GT(rim_moved, 0.05);
 }
 
-TEST(Smooth, BumpOnAPlaneIsFlattenedAndTheBorderKept) {
+TEST(Smooth, BumpOnAPlaneIsFlattened) {
   const Vec3 u{1, 0, 0}, v{0, 1, 0}, origin{0, 0, 0};
   TriMesh plane = jittered_plane(20, origin, u, v);
   const std::size_t centre = 10 * 21 + 10;
   plane.positions[centre][2] = 1.0;
   const SmoothResult r = smooth(plane, 2.0);
   EXPECT_LT(std::abs(r.mesh.positions[centre][2]), 0.2);
-  for (std::size_t i = 0; i < plane.vertex_count(); ++i) {
-    const bool border = i / 21 == 0 || i / 21 == 20 || i % 21 == 0 || i % 21 == 20;
-    if (border) {
-      EXPECT_EQ(r.mesh.positions[i], plane.positions[i]) << i;
-    }
-  }
+  for (const Vec3& p : r.mesh.positions) EXPECT_GT(p[2], -0.02);  // little overshoot below the plane
 }
 
 TEST(Smooth, SameMovementAtTwoTessellations) {
@@ -153,14 +157,15 @@ TEST(Smooth, ScaleZeroAndEmptyAndDegenerateInput) {
   EXPECT_EQ(same.solver_iterations, 0u);
   EXPECT_TRUE(smooth(TriMesh{}, 0.5).mesh.positions.empty());
 
-  // One triangle: every vertex is on the border, nothing moves.
+  // One triangle: a flat region is its own smooth version, up to the rim
+  // moving in; it stays in its plane and keeps its shape.
   TriMesh one;
   one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   one.triangles = {{0, 1, 2}};
-  EXPECT_EQ(smooth(one, 1.0).mesh.positions, one.positions);
+  for (const Vec3& p : smooth(one, 0.2).mesh.positions) EXPECT_EQ(p[2], 0.0);
 
   // A sphere with an unused vertex, a repeated-index triangle and a
-  // zero-area sliver glued to it: finite output, the unused vertex stays.
+  // zero-area sliver on a non-manifold edge: finite output, the unused vertex stays.
   TriMesh odd = make_icosphere(2);
   odd.positions.push_back({9, 9, 9});
   odd.positions.push_back(lerp(odd.positions[0], odd.positions[1], 0.5));
@@ -170,7 +175,6 @@ TEST(Smooth, ScaleZeroAndEmptyAndDegenerateInput) {
   for (const Vec3& p : r.mesh.positions)
     for (double c : p) EXPECT_TRUE(std::isfinite(c));
   EXPECT_EQ(r.mesh.positions[odd.vertex_count() - 2], (Vec3{9, 9, 9}));
-  EXPECT_EQ(r.mesh.positions.back(), odd.positions.back());
   EXPECT_EQ(r.mesh.triangles, odd.triangles);
 }
 
