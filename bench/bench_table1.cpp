@@ -7,10 +7,14 @@
 //   bench_table1 --survey [--data DIR] vertex counts, components and borders of every model
 //   bench_table1 --levels              also: per-level share of SIM lost, for the criterion pairs
 //   bench_table1 --models a,b,c        other models of DIR/models (file names)
+//   bench_table1 --denoise X           PipelineOptions::denoise = X for every variant (not in the paper)
+//   bench_table1 --matched-adjacency   MatchOptions::matched_adjacency on (not in the paper)
+//   bench_table1 --matched-adjacency   MatchOptions::matched_adjacency on (not the paper's)
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -83,8 +87,8 @@ std::string label(const Entry& e) {
 
 // Per level: sum over MPAIR of sim at that level, against the self-match
 // maximum 1 / rnum; what is missing is what that level loses.
-void print_levels(const Entry& r, const Entry& s) {
-  MatchResult res = match(r.built.mrg, s.built.mrg);
+void print_levels(const Entry& r, const Entry& s, const MatchOptions& options) {
+  MatchResult res = match(r.built.mrg, s.built.mrg, options);
   const std::uint32_t rnum = r.built.mrg.rnum();
   std::vector<double> got(rnum, 0.0);
   std::vector<std::size_t> pairs(rnum, 0), sets(rnum, 0);
@@ -107,6 +111,9 @@ void print_levels(const Entry& r, const Entry& s) {
 int main(int argc, char** argv) {
   fs::path data = fs::path(TOPOMATCH_SOURCE_DIR).parent_path() / "shared" / "data";
   bool do_survey = false, levels = false;
+  PipelineOptions pipeline;
+  MatchOptions matching;
+  MatchOptions match_options;
   std::vector<std::string> models(kModels.begin(), kModels.end());
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -114,6 +121,17 @@ int main(int argc, char** argv) {
       do_survey = true;
     } else if (a == "--levels") {
       levels = true;
+    } else if (a == "--matched-adjacency") {
+      match_options.matched_adjacency = true;
+    } else if (a == "--denoise" && i + 1 < argc) {
+      char* end = nullptr;
+      pipeline.denoise = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(pipeline.denoise >= 0)) {
+        fmt::print(stderr, "--denoise needs a number >= 0\n");
+        return 2;
+      }
+    } else if (a == "--matched-adjacency") {
+      matching.matched_adjacency = true;
     } else if (a == "--data" && i + 1 < argc) {
       data = argv[++i];
     } else if (a == "--models" && i + 1 < argc) {
@@ -126,7 +144,7 @@ int main(int argc, char** argv) {
         p = q + 1;
       }
     } else {
-      fmt::print(stderr, "usage: bench_table1 [--survey] [--levels] [--data DIR] [--models a,b,c]\n");
+      fmt::print(stderr, "usage: bench_table1 [--survey] [--levels] [--matched-adjacency] [--data DIR] [--models a,b,c]\n");
       return 2;
     }
   }
@@ -144,18 +162,23 @@ int main(int argc, char** argv) {
     std::array<TriMesh, kVariantCount> variants = make_variants(raw);
     for (std::size_t v = 0; v < kVariantCount; ++v) {
       Stopwatch w;
-      Entry e{m, v, variants[v].vertex_count(), build_mrg_from_mesh(variants[v])};
+      Entry e{m, v, variants[v].vertex_count(), build_mrg_from_mesh(variants[v], pipeline)};
       build_ms += w.lap();
       entries.push_back(std::move(e));
     }
   }
   Stopwatch w;
-  auto sim = similarity_matrix(entries);
+  auto sim = similarity_matrix(entries, match_options);
   double match_ms = w.lap();
   const std::size_t n = entries.size();
 
-  fmt::print("Table 1 (paper section 6.2) on {} models; MRG with the paper's defaults (rnum 7, w 0.5)\n\n",
-             models.size());
+  if (pipeline.denoise == 0 && !matching.matched_adjacency)
+    fmt::print("Table 1 (paper section 6.2) on {} models; MRG with the paper's defaults (rnum 7, w 0.5)\n\n",
+               models.size());
+  else
+    fmt::print("Table 1 (paper section 6.2) on {} models; rnum 7, w 0.5, options not in the paper: denoise {}, "
+               "matched adjacency {}\n\n",
+               models.size(), pipeline.denoise, matching.matched_adjacency ? "on" : "off");
   fmt::print("{:<4} {:<30} {:>7} {:>8} {:>6}", "", "mesh", "#vert", "#resampl", "#nodes");
   for (std::size_t j = 0; j < n; ++j) fmt::print(" {:>5}", fmt::format("({})", static_cast<char>('a' + j)));
   fmt::print("\n");
@@ -200,7 +223,7 @@ int main(int argc, char** argv) {
     fmt::print("\nwhere SIM is lost (criterion pairs):\n");
     for (std::size_t m = 0; m < models.size(); ++m)
       for (std::size_t v = 1; v < kVariantCount; ++v)
-        print_levels(entries[m * kVariantCount], entries[m * kVariantCount + v]);
+        print_levels(entries[m * kVariantCount], entries[m * kVariantCount + v], match_options);
   }
   return 0;
 }
