@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli/commands.h"
+#include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/error.h"
 #include "db/matrix.h"
@@ -47,11 +48,7 @@ void add_compare_command(CLI::App& app, Registry& registry) {
   cmd->add_flag("--json", args->json, "Print one JSON object (two inputs)");
   cmd->add_flag("--pairs", args->pairs, "List the matched R-node pairs (two inputs)");
   cmd->add_option("-o,--output", args->out, "Write the matrix TSV here instead of standard output");
-  cmd->add_option("-w,--weight", args->match.w, "Weight w of area against length in sim (section 5.4)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_flag("!--no-boundary-sets", args->match.boundary_sets,
-                "Disable matching at range boundaries (section 5.5)");
+  add_match_flags(*cmd, args->match);
   add_pipeline_flags(*cmd, args->pipeline);
   registry[cmd] = [args] {
     const auto& inputs = args->inputs;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/error.h"
 #include "db/database.h"
@@ -39,6 +40,7 @@ void add_eval_command(CLI::App& app, Registry& registry) {
     std::string descriptor = "mrg";
     std::string pr_out;
     bool json = false;
+    MatchOptions match;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", "Princeton Shape Benchmark retrieval statistics");
@@ -51,6 +53,7 @@ void add_eval_command(CLI::App& app, Registry& registry) {
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_option("--pr-out", args->pr_out, "Write the precision-recall curve as TSV");
+  add_match_flags(*cmd, args->match);
   registry[cmd] = [args] {
     if (args->db.empty() == args->matrix.empty()) throw CLI::RequiredError("eval needs one of --db or --matrix");
     Classification cla = read_cla(args->classes);
@@ -62,7 +65,7 @@ void add_eval_command(CLI::App& app, Registry& registry) {
       Database db = Database::open(args->db);
       std::vector<Entry> entries = entries_with_unique_names(db, descriptor);
       Progress progress("matrix rows", entries.size());
-      m = similarity_matrix(entries, descriptor, {}, [&](std::size_t done, std::size_t) { progress.update(done); });
+      m = similarity_matrix(entries, descriptor, args->match, [&](std::size_t done, std::size_t) { progress.update(done); });
       progress.finish();
     }
     EvalResult r = evaluate(m, cla);

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/error.h"
 #include "common/timer.h"
@@ -36,6 +37,7 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
     std::string db = default_database_name;
     std::string output;
     std::string descriptor = "mrg";
+    MatchOptions match;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("matrix", "Similarity of every pair of models, as a TSV matrix");
@@ -44,13 +46,14 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
   cmd->add_option("--descriptor", args->descriptor, "Descriptor to compare")
       ->check(CLI::IsMember({"mrg", "d2"}))
       ->capture_default_str();
+  add_match_flags(*cmd, args->match);
   registry[cmd] = [args] {
     Stopwatch watch;
     Descriptor descriptor = parse_descriptor(args->descriptor);
     Database db = Database::open(args->db);
     std::vector<Entry> entries = entries_with_unique_names(db, descriptor);
     Progress progress("matrix rows", entries.size());
-    SimilarityMatrix m = similarity_matrix(entries, descriptor, {}, [&](std::size_t done, std::size_t) {
+    SimilarityMatrix m = similarity_matrix(entries, descriptor, args->match, [&](std::size_t done, std::size_t) {
       progress.update(done);
     });
     progress.finish();

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/error.h"
 #include "db/database.h"
@@ -228,6 +229,7 @@ void add_render_command(CLI::App& app, Registry& registry) {
     add_common(cmd, args->common);
     add_view(cmd, args->common);
     add_pipeline_flags(*cmd, args->pipeline);
+    add_match_flags(*cmd, args->match);
     (*actions)[cmd] = [args] {
       const RenderOptions o = view_options(args->common, 1200, 600);
       PipelineResult a = build_mrg_from_file(args->a, args->pipeline);

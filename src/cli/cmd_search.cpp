@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/timer.h"
 #include "db/database.h"
@@ -22,6 +23,7 @@ void add_search_command(CLI::App& app, Registry& registry) {
     bool json = false;
     bool exhaustive = false;
     std::string descriptor = "mrg";
+    MatchOptions match;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("search", "Find the models most similar to a query");
@@ -33,6 +35,7 @@ void add_search_command(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember({"mrg", "d2"}))
       ->capture_default_str();
   cmd->add_flag("--exhaustive", args->exhaustive, "Compare with every model (no upper-bound pruning)");
+  add_match_flags(*cmd, args->match);
   registry[cmd] = [args] {
     Stopwatch watch;
     Descriptor descriptor = parse_descriptor(args->descriptor);
@@ -46,6 +49,7 @@ void add_search_command(CLI::App& app, Registry& registry) {
     SearchOptions options;
     options.k = args->k;
     options.prune = !args->exhaustive;
+    options.match = args->match;
     SearchResult r = search(query, entries, descriptor, options);
     double search_ms = watch.lap();
     if (args->json) {

@@ -78,6 +78,8 @@ struct MatchScratch::Impl {
   std::vector<std::uint32_t> pair_nodes, pair_off, pair_mid;
   std::vector<std::uint32_t> cand, cur_set, best_set, group;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> common;  // (common neighbour, candidate index)
+  // Matched neighbours per MPAIR label (MatchOptions::matched_adjacency).
+  std::vector<std::pair<std::uint32_t, Attribute>> matched_m, matched_n;
 };
 
 struct MatchAccess {
@@ -107,7 +109,13 @@ class Matcher {
 public:
   Matcher(const PreparedMrg& g0, const PreparedMrg& g1, const MatchOptions& o, MatchScratch::Impl& sc,
           MatchStats& stats)
-      : g_{&g0, &g1}, w_(o.w), sets_(o.boundary_sets), max_exh_(o.max_exhaustive_set), sc_(sc), st_(stats) {}
+      : g_{&g0, &g1},
+        w_(o.w),
+        sets_(o.boundary_sets),
+        matched_adj_(o.matched_adjacency),
+        max_exh_(o.max_exhaustive_set),
+        sc_(sc),
+        st_(stats) {}
 
   double run(std::vector<MatchedPair>* pairs) {
     for (int t = 0; t < 2; ++t) sc_.side[t].reset(g_[t]->node_count());
@@ -219,6 +227,52 @@ private:
     return sums;
   }
 
+  // Neighbours of a set of nodes of side t that are in MPAIR, summed per
+  // MPAIR label and sorted by label; a neighbour of several members counts once.
+  void matched_sums(std::uint32_t t, const std::uint32_t* nodes, std::size_t count,
+                    std::vector<std::pair<std::uint32_t, Attribute>>& out) {
+    const PreparedMrg& g = *g_[t];
+    auto& sd = sc_.side[t];
+    out.clear();
+    const std::uint32_t now = sd.next_stamp();
+    for (std::size_t k = 0; k < count; ++k)
+      for (std::uint32_t y : g.adj(nodes[k])) {
+        if (sd.state[y] != k_matched || sd.stamp[y] == now) continue;
+        sd.stamp[y] = now;
+        out.emplace_back(sd.pair_of[y], g.attr(y));
+      }
+    // Total order (label, a, l): equal keys are equal values, so sums do not depend on the sort.
+    std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
+      if (x.first != y.first) return x.first < y.first;
+      return x.second.a != y.second.a ? x.second.a < y.second.a : x.second.l < y.second.l;
+    });
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (w > 0 && out[w - 1].first == out[k].first)
+        out[w - 1].second += out[k].second;
+      else
+        out[w++] = out[k];
+    }
+    out.resize(w);
+  }
+
+  // sum over MPAIR labels L of loss(matched neighbours of m in L, of n in L).
+  double matched_loss(const std::vector<std::pair<std::uint32_t, Attribute>>& x,
+                      const std::vector<std::pair<std::uint32_t, Attribute>>& y) const {
+    double v = 0;
+    std::size_t i = 0, j = 0;
+    while (i < x.size() || j < y.size()) {
+      if (j == y.size() || (i < x.size() && x[i].first < y[j].first)) {
+        v += loss(x[i++].second, Attribute{});
+      } else if (i == x.size() || y[j].first < x[i].first) {
+        v += loss(Attribute{}, y[j++].second);
+      } else {
+        v += loss(x[i++].second, y[j++].second);
+      }
+    }
+    return v;
+  }
+
   double mat(const Attribute& am, const AdjSums& adj_m, const Attribute& an, const AdjSums& adj_n) const {
     double v = -loss(am, an);
     for (std::size_t k = 0; k < adj_slot_count; ++k) v -= loss(adj_m[k], adj_n[k]);
@@ -248,7 +302,12 @@ private:
     for (std::uint32_t c : sc_.cur_set) sum += g.attr(c);
     const AdjSums adj_set = adj_sums(o, sc_.cur_set.data(), sc_.cur_set.size());
     ++st_.sets_tried;
-    consider(mat(am, adj_m, sum, adj_set), sc_.cur_set);
+    double v = mat(am, adj_m, sum, adj_set);
+    if (matched_adj_) {
+      matched_sums(o, sc_.cur_set.data(), sc_.cur_set.size(), sc_.matched_n);
+      v -= matched_loss(sc_.matched_m, sc_.matched_n);
+    }
+    consider(v, sc_.cur_set);
   }
 
   // Section 5.5: every set of >= 2 candidates adjacent (same-level R-edge) to
@@ -328,10 +387,16 @@ private:
     const AdjSums adj_m = adj_sums(s, &m, 1);
     best_set_size_ = 0;
     best_mat_ = 0;
+    if (matched_adj_) matched_sums(s, &m, 1, sc_.matched_m);
     for (std::uint32_t c : sc_.cand) {
       sc_.cur_set.assign(1, c);
       ++st_.singles_tried;
-      consider(mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1)), sc_.cur_set);
+      double v = mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1));
+      if (matched_adj_) {
+        matched_sums(o, &c, 1, sc_.matched_n);
+        v -= matched_loss(sc_.matched_m, sc_.matched_n);
+      }
+      consider(v, sc_.cur_set);
     }
     if (sets_ && sc_.cand.size() >= 2) try_boundary_sets(o, am, adj_m);
 
@@ -380,6 +445,7 @@ private:
   const PreparedMrg* g_[2];
   double w_;
   bool sets_;
+  bool matched_adj_;
   std::uint32_t max_exh_;
   MatchScratch::Impl& sc_;
   MatchStats& st_;

@@ -23,6 +23,12 @@ struct MatchOptions {
   /// candidates ordered by decreasing sim(n, n) (MatchStats::set_bound_hits
   /// counts these). In [2, 16].
   std::uint32_t max_exhaustive_set = 4;
+  /// Not in the paper (docs/matching.md): mat() also compares the neighbours
+  /// of m and n that are already in MPAIR, per matched pair, with the same
+  /// loss as the adjacency term, so that a choice agrees with the matches
+  /// made next to it (left/right decided once, not anew at every level).
+  /// Off reproduces section 5.3, whose adj() sees only nodes in NLIST.
+  bool matched_adjacency = false;
 };
 
 /// One element of MPAIR: one node on one side and one or more on the other

@@ -116,6 +116,16 @@ TEST(Cli, CompareGivesSimilarityPairsAndMatrix) {
   ASSERT_FALSE(jab["pairs"].empty());
   EXPECT_EQ(jab["pairs"].size(), jba["pairs"].size());
 
+  // The matcher option beyond the paper reaches the library and keeps symmetry.
+  Result mab = run("compare --json --matched-adjacency " + a + " " + b, dir);
+  Result mba = run("compare --json --matched-adjacency " + b + " " + a, dir);
+  ASSERT_EQ(mab.code, 0) << mab.err;
+  ASSERT_EQ(mba.code, 0) << mba.err;
+  double msim = nlohmann::json::parse(mab.out)["similarity"];
+  EXPECT_EQ(msim, nlohmann::json::parse(mba.out)["similarity"].get<double>());
+  EXPECT_GT(msim, 0.0);
+  EXPECT_LE(msim, 1.0);
+
   Result matrix = run("compare " + a + " " + b + " " + c + " -o " + q(dir / "m.tsv"), dir);
   ASSERT_EQ(matrix.code, 0) << matrix.err;
   std::string tsv = read_file(dir / "m.tsv");

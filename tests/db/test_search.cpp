@@ -84,19 +84,22 @@ TEST(Bound, RangeSumsAddUpPerLevel) {
 TEST(Bound, IsAtLeastSimForManyPairsAndWeights) {
   std::vector<Entry> entries = synthetic_entries(60);
   std::size_t pairs = 0, tight = 0;
-  for (double w : {0.0, 0.5, 1.0}) {
-    MatchOptions mo;
-    mo.w = w;
-    for (std::size_t i = 0; i < entries.size(); ++i)
-      for (std::size_t j = i; j < entries.size(); j += 3) {
-        double sim = full_sim(*entries[i].mrg, *entries[j].mrg, mo);
-        double bound = similarity_upper_bound(entries[i].sums, entries[j].sums, w);
-        ASSERT_GE(bound + 1e-12, sim) << entries[i].name << " vs " << entries[j].name << " w " << w;
-        EXPECT_LE(bound, 1.0 + 1e-9);
-        ++pairs;
-        if (bound - sim < 0.05) ++tight;
-      }
-  }
+  // matched_adjacency changes which candidate is chosen, never what may pair.
+  for (bool matched_adjacency : {false, true})
+    for (double w : {0.0, 0.5, 1.0}) {
+      MatchOptions mo;
+      mo.w = w;
+      mo.matched_adjacency = matched_adjacency;
+      for (std::size_t i = 0; i < entries.size(); ++i)
+        for (std::size_t j = i; j < entries.size(); j += 3) {
+          double sim = full_sim(*entries[i].mrg, *entries[j].mrg, mo);
+          double bound = similarity_upper_bound(entries[i].sums, entries[j].sums, w);
+          ASSERT_GE(bound + 1e-12, sim) << entries[i].name << " vs " << entries[j].name << " w " << w;
+          EXPECT_LE(bound, 1.0 + 1e-9);
+          ++pairs;
+          if (bound - sim < 0.05) ++tight;
+        }
+    }
   EXPECT_GT(pairs, 1500u);
   EXPECT_GT(tight, 0u);  // the bound is not vacuous
 }

@@ -91,7 +91,20 @@ TEST(MatchProperties, SelfSimilarityIgnoresNodeOrder) {
   }
 }
 
-TEST(MatchProperties, BoundedSymmetricAndConsistent) {
+// Both values of MatchOptions::matched_adjacency: the option changes which
+// candidate mat() prefers, never what the rules admit.
+class MatchPropertiesByOption : public ::testing::TestWithParam<bool> {
+protected:
+  MatchOptions options() const {
+    MatchOptions o;
+    o.matched_adjacency = GetParam();
+    return o;
+  }
+};
+INSTANTIATE_TEST_SUITE_P(MatchedAdjacency, MatchPropertiesByOption, ::testing::Bool());
+
+TEST_P(MatchPropertiesByOption, BoundedSymmetricAndConsistent) {
+  const MatchOptions o = options();
   MatchScratch scratch;
   std::size_t sets = 0, deep = 0;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
@@ -100,7 +113,7 @@ TEST(MatchProperties, BoundedSymmetricAndConsistent) {
                                  : testing::random_fine_graph(seed + 5000, options_for(seed / 2));
     if (h.rnum != g.rnum) continue;
     const Mrg r = testing::build_mrg_from_fine(g).mrg, s = testing::build_mrg_from_fine(h).mrg;
-    const MatchResult rs = match(r, s), sr = match(s, r);
+    const MatchResult rs = match(r, s, o), sr = match(s, r, o);
     ASSERT_GE(rs.similarity, 0.0);
     ASSERT_LE(rs.similarity, 1.0);
     ASSERT_TRUE(same_bits(rs.similarity, sr.similarity)) << "seed " << seed;
@@ -114,8 +127,9 @@ TEST(MatchProperties, BoundedSymmetricAndConsistent) {
     ASSERT_EQ(testing::check_match(s, r, sr, 0.5), "") << "seed " << seed;
     // The search fast path computes the same thing, with or without reuse.
     const PreparedMrg pr(r), ps(s);
-    ASSERT_TRUE(same_bits(similarity(pr, ps, {}, scratch), rs.similarity));
-    ASSERT_TRUE(same_bits(similarity(ps, pr, {}, scratch), rs.similarity));
+    ASSERT_TRUE(same_bits(similarity(pr, ps, o, scratch), rs.similarity));
+    ASSERT_TRUE(same_bits(similarity(ps, pr, o, scratch), rs.similarity));
+    ASSERT_NEAR(match(r, r, o).similarity, 1.0, 1e-12) << "seed " << seed;
     sets += rs.stats.set_matches;
     deep += rs.pairs.size() > r.rnum() + 2;
   }
@@ -145,7 +159,8 @@ TEST(MatchProperties, OtherWeightsAndNoSets) {
   }
 }
 
-TEST(MatchProperties, NeverAboveTheBestConsistentMatching) {
+TEST_P(MatchPropertiesByOption, NeverAboveTheBestConsistentMatching) {
+  const MatchOptions match_options = options();
   std::size_t checked = 0, below = 0;
   for (std::uint64_t seed = 0; seed < 150; ++seed) {
     RandomMrgOptions o;
@@ -158,7 +173,7 @@ TEST(MatchProperties, NeverAboveTheBestConsistentMatching) {
     const auto best = testing::best_consistent_sim(r, s, 0.5);
     if (!best) continue;
     ++checked;
-    const MatchResult res = match(r, s);
+    const MatchResult res = match(r, s, match_options);
     ASSERT_LE(res.similarity, *best + 1e-12) << "seed " << seed;
     below += res.similarity < *best - 1e-9;
     // Both sides of the bound, on an identical pair: the greedy run reaches it.
