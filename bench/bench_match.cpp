@@ -3,7 +3,8 @@
 // against M(M + N), and boundary-set statistics. Prints figures; never a
 // pass/fail verdict.
 //
-//   bench_match [DIR]   MRGs of every *.off.gz in DIR (default ../shared/data/watertight-train)
+//   bench_match [--matched-adjacency] [DIR]   MRGs of every *.off.gz in DIR (default ../shared/data/watertight-train);
+//                                             the flag sets MatchOptions::matched_adjacency
 //   TOPOMATCH_MRG_CACHE=folder   load/save the built MRGs there (<id>.tmrg)
 //   Without data: 200 random MRGs of realistic size (tests/match/mrg_builder.h).
 
@@ -85,7 +86,14 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::path(TOPOMATCH_SOURCE_DIR) / "../shared/data/watertight-train";
+  MatchOptions options;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args.front() == "--matched-adjacency") {
+    options.matched_adjacency = true;
+    args.erase(args.begin());
+  }
+  const fs::path dir =
+      !args.empty() ? fs::path(args.front()) : fs::path(TOPOMATCH_SOURCE_DIR) / "../shared/data/watertight-train";
   std::vector<Mrg> mrgs;
   std::string source;
   if (fs::is_directory(dir)) {
@@ -104,7 +112,8 @@ int main(int argc, char** argv) {
              quantile(counts, 1.0));
 
   MatchScratch scratch;
-  const MatchOptions options;
+  fmt::print("MatchOptions: w {}, boundary sets {}, matched adjacency {}\n", options.w, options.boundary_sets,
+             options.matched_adjacency);
   // Quality guards: SIM(R, R) and symmetry.
   double worst_self = 0;
   for (const auto& p : prepared) worst_self = std::max(worst_self, std::abs(similarity(p, p, options, scratch) - 1));
