@@ -10,7 +10,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "common/error.h"
 
@@ -89,9 +88,16 @@ bool segment_in_union(P2 a, P2 b, double len, const Region* const* tris, std::si
 // Whether point c lies within eps of the open segment from a along d (of
 // length len), away from its ends.
 bool passes_through(P2 a, P2 d, double len, P2 c, double eps) {
+  const double off_line = std::abs(cross2(d, c - a));
+  // Cheap rejection without the two divisions: off_line / len > eps for
+  // certain. The margin 1e-12 covers the rounding of the products and of the
+  // division (a few 1e-16 relative) while every quantity is a normal number,
+  // so the decision is exactly that of the test below.
+  const double bound = eps * len * (1 + 1e-12);
+  if (eps > 1e-290 && bound > 1e-290 && off_line > bound) return false;
   double t = dot2(c - a, d) / (len * len);
   if (t * len <= eps || (1 - t) * len <= eps) return false;
-  return std::abs(cross2(d, c - a)) / len <= eps;
+  return off_line / len <= eps;
 }
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
@@ -105,17 +111,36 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
   const std::size_t n = mesh.vertex_count();
   const std::size_t nt = mesh.triangle_count();
   std::vector<bool> usable(nt, false);
-  std::vector<std::tuple<std::uint64_t, std::uint32_t>> pairs;  // (edge key, triangle)
-  pairs.reserve(3 * nt);
+  // (edge key, triangle) for the three edges of every usable triangle, in
+  // ascending order: a counting sort by the lower vertex (in triangle order),
+  // then each vertex's few entries sorted by (higher vertex, triangle). The
+  // pairs are distinct, so this is exactly the sorted sequence.
+  std::vector<std::size_t> bucket(n + 1, 0);
   for (std::size_t t = 0; t < nt; ++t) {
     const Triangle& tri = mesh.triangles[t];
     for (std::uint32_t v : tri)
       if (v >= n) throw InputError("shortcut_edges: triangle index out of range");
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) continue;
     usable[t] = true;
-    for (int k = 0; k < 3; ++k) pairs.emplace_back(edge_key(tri[k], tri[(k + 1) % 3]), static_cast<std::uint32_t>(t));
+    for (int k = 0; k < 3; ++k) ++bucket[std::min(tri[k], tri[(k + 1) % 3]) + 1];
   }
-  tbb::parallel_sort(pairs.begin(), pairs.end());  // (key, triangle) pairs are distinct: any sort gives this order
+  for (std::size_t v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
+  std::vector<std::tuple<std::uint64_t, std::uint32_t>> pairs(bucket[n]);
+  {
+    std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (!usable[t]) continue;
+      const Triangle& tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint64_t key = edge_key(tri[k], tri[(k + 1) % 3]);
+        pairs[fill[key >> 32]++] = {key, static_cast<std::uint32_t>(t)};
+      }
+    }
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v < range.end(); ++v)
+      std::sort(pairs.begin() + bucket[v], pairs.begin() + bucket[v + 1]);
+  });
   // Distinct mesh edges as CSR by lower vertex: the higher ends of vertex a's
   // edges are higher[first[a] .. first[a + 1]), ascending.
   std::vector<std::uint32_t> first(n + 1, 0), higher;
@@ -206,7 +231,7 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
         for (P2 corner : u2)
           if (passes_through(pa, d, len, corner, eps)) return;
         if (!segment_in_union(pa, pb, len, region.begin(), region.size(), eps)) return;
-        out.push_back({std::min(a, b), std::max(a, b), norm2(pb - pa)});
+        out.push_back({std::min(a, b), std::max(a, b), len});  // len = norm2(pb - pa)
       };
       const Region centre = make_region({u2[0], u2[1], u2[2]});
       std::array<Region, 3> across_region{};
@@ -223,17 +248,27 @@ std::vector<WeightedEdge> shortcut_edges(const TriMesh& mesh) {
       }
     }
   });
-  std::size_t total = 0;
-  for (const auto& f : found) total += f.size();
-  std::vector<WeightedEdge> out;
-  out.reserve(total);
-  for (auto& f : found) {
-    out.insert(out.end(), f.begin(), f.end());
-    std::vector<WeightedEdge>().swap(f);
+  // Sorted by (u, v, length) and deduplicated on (u, v), keeping the
+  // shortest: a counting sort by u (reusing `bucket`), then each u's few
+  // entries sorted by (v, length). Equal (v, length) entries are equal values,
+  // so the result does not depend on the blocks or the thread count.
+  std::fill(bucket.begin(), bucket.end(), 0);
+  for (const auto& f : found)
+    for (const WeightedEdge& e : f) ++bucket[e.u + 1];
+  for (std::size_t v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
+  std::vector<WeightedEdge> out(bucket[n]);
+  {
+    std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
+    for (auto& f : found) {
+      for (const WeightedEdge& e : f) out[fill[e.u]++] = e;
+      std::vector<WeightedEdge>().swap(f);
+    }
   }
-  // Equal (u, v, length) entries are equal values, so any sort gives this order.
-  tbb::parallel_sort(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
-    return std::tie(x.u, x.v, x.length) < std::tie(y.u, y.v, y.length);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v < range.end(); ++v)
+      std::sort(out.begin() + bucket[v], out.begin() + bucket[v + 1], [](const WeightedEdge& x, const WeightedEdge& y) {
+        return std::tie(x.v, x.length) < std::tie(y.v, y.length);
+      });
   });
   out.erase(std::unique(out.begin(), out.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
               return x.u == y.u && x.v == y.v;

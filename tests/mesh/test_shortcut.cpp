@@ -8,6 +8,8 @@
 #include <set>
 #include <utility>
 
+#include <tbb/global_control.h>
+
 #include "common/error.h"
 #include "mesh/generate.h"
 #include "mesh/shortcut.h"
@@ -228,6 +230,45 @@ TEST(Shortcut, IndependentOfTriangleOrder) {
     EXPECT_EQ(a[i].u, b[i].u);
     EXPECT_EQ(a[i].v, b[i].v);
     EXPECT_NEAR(a[i].length, b[i].length, 1e-12 * a[i].length);
+  }
+}
+
+TEST(Shortcut, SameBitsOnOneAndTwoThreadsAcrossManyBlocks) {
+  // 2 x 120 x 60 = 14,400 triangles: four parallel blocks of triangles.
+  const TriMesh m = make_torus(1.0, 0.3, 120, 60);
+  std::vector<WeightedEdge> one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = shortcut_edges(m);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = shortcut_edges(m);
+  }
+  expect_well_formed(m, one);
+  EXPECT_GT(one.size(), m.vertex_count());
+  EXPECT_EQ(one, two);  // WeightedEdge's == compares the lengths' bits too
+}
+
+TEST(Shortcut, ScalingByAPowerOfTwoScalesOnlyTheLengths) {
+  // Scaling by 2^k is exact (while no product of four coordinates leaves the
+  // normal range), so every decision, the cheap rejections included, must
+  // come out the same.
+  for (const TriMesh& m : {make_genus_surface(2, 24), make_icosphere(3), figure6()}) {
+    const std::vector<WeightedEdge> plain = shortcut_edges(m);
+    ASSERT_FALSE(plain.empty());
+    for (int k : {-200, -60, 40, 200}) {
+      TriMesh scaled = m;
+      for (Vec3& p : scaled.positions)
+        for (double& c : p) c = std::ldexp(c, k);
+      const std::vector<WeightedEdge> got = shortcut_edges(scaled);
+      ASSERT_EQ(got.size(), plain.size()) << "2^" << k;
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].u, plain[i].u);
+        EXPECT_EQ(got[i].v, plain[i].v);
+        EXPECT_EQ(got[i].length, std::ldexp(plain[i].length, k)) << "2^" << k;
+      }
+    }
   }
 }
 
