@@ -8,7 +8,6 @@
 //   bench_table1 --levels              also: per-level share of SIM lost, for the criterion pairs
 //   bench_table1 --models a,b,c        other models of DIR/models (file names)
 //   bench_table1 --denoise X           PipelineOptions::denoise = X for every variant (not in the paper)
-//   bench_table1 --matched-adjacency   MatchOptions::matched_adjacency on (not in the paper)
 //   bench_table1 --matched-adjacency   MatchOptions::matched_adjacency on (not the paper's)
 
 #include <fmt/format.h>
@@ -112,7 +111,6 @@ int main(int argc, char** argv) {
   fs::path data = fs::path(TOPOMATCH_SOURCE_DIR).parent_path() / "shared" / "data";
   bool do_survey = false, levels = false;
   PipelineOptions pipeline;
-  MatchOptions matching;
   MatchOptions match_options;
   std::vector<std::string> models(kModels.begin(), kModels.end());
   for (int i = 1; i < argc; ++i) {
@@ -130,8 +128,6 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "--denoise needs a number >= 0\n");
         return 2;
       }
-    } else if (a == "--matched-adjacency") {
-      matching.matched_adjacency = true;
     } else if (a == "--data" && i + 1 < argc) {
       data = argv[++i];
     } else if (a == "--models" && i + 1 < argc) {
@@ -144,7 +140,9 @@ int main(int argc, char** argv) {
         p = q + 1;
       }
     } else {
-      fmt::print(stderr, "usage: bench_table1 [--survey] [--levels] [--matched-adjacency] [--data DIR] [--models a,b,c]\n");
+      fmt::print(stderr,
+                 "usage: bench_table1 [--survey] [--levels] [--matched-adjacency] [--denoise X] [--data DIR] "
+                 "[--models a,b,c]\n");
       return 2;
     }
   }
@@ -172,13 +170,13 @@ int main(int argc, char** argv) {
   double match_ms = w.lap();
   const std::size_t n = entries.size();
 
-  if (pipeline.denoise == 0 && !matching.matched_adjacency)
+  if (pipeline.denoise == 0 && !match_options.matched_adjacency)
     fmt::print("Table 1 (paper section 6.2) on {} models; MRG with the paper's defaults (rnum 7, w 0.5)\n\n",
                models.size());
   else
     fmt::print("Table 1 (paper section 6.2) on {} models; rnum 7, w 0.5, options not in the paper: denoise {}, "
                "matched adjacency {}\n\n",
-               models.size(), pipeline.denoise, matching.matched_adjacency ? "on" : "off");
+               models.size(), pipeline.denoise, match_options.matched_adjacency ? "on" : "off");
   fmt::print("{:<4} {:<30} {:>7} {:>8} {:>6}", "", "mesh", "#vert", "#resampl", "#nodes");
   for (std::size_t j = 0; j < n; ++j) fmt::print(" {:>5}", fmt::format("({})", static_cast<char>('a' + j)));
   fmt::print("\n");
