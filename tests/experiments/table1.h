@@ -66,6 +66,21 @@ inline std::array<TriMesh, kVariantCount> make_variants(const TriMesh& raw) {
   return v;
 }
 
+/// The configuration beyond the paper under which every criterion holds
+/// (docs/table1.md): denoising at 0.25 r (PipelineOptions::denoise) and
+/// matched adjacency (MatchOptions::matched_adjacency), for every mesh alike.
+inline constexpr double kOptionsDenoise = 0.25;
+inline PipelineOptions options_pipeline() {
+  PipelineOptions o;
+  o.denoise = kOptionsDenoise;
+  return o;
+}
+inline MatchOptions options_matching() {
+  MatchOptions o;
+  o.matched_adjacency = true;
+  return o;
+}
+
 /// One row/column of the table: model, variant, its MRG.
 struct Entry {
   std::string model;
