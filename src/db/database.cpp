@@ -53,13 +53,8 @@ const char* k_columns =
     "welded_vertices, shortcut_edges, base_vertices, components, area, rnodes, mrg, d2, build_ms";
 
 nlohmann::json to_json(const DatabaseParams& p) {
-  return {{"mrg",
-           {{"rnum", p.mrg.rnum},
-            {"base_radius_factor", p.mrg.base_radius_factor},
-            {"resample", p.mrg.resample},
-            {"resample_factor", p.mrg.resample_factor},
-            {"shortcut_edges", p.mrg.shortcut_edges},
-            {"denoise", p.mrg.denoise}}},
+  // A json (not ordered) object: keys sorted, so the stored text is canonical.
+  return {{"mrg", nlohmann::json(mrg_params_to_json(p.mrg))},
           {"d2",
            {{"pairs", p.d2.pairs}, {"bins", p.d2.bins}, {"max_ratio", p.d2.max_ratio}, {"seed", p.d2.seed}}}};
 }

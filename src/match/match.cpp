@@ -205,42 +205,40 @@ private:
 
   // adj([s, t), x) of section 5.3 for a set of nodes of side t, limited to
   // nodes in NLIST, over same-level and cross-level R-edges; a neighbour of
-  // several members counts once.
-  AdjSums adj_sums(std::uint32_t t, const std::uint32_t* nodes, std::size_t count) {
+  // several members counts once. With `matched`, the same walk also collects
+  // the neighbours in MPAIR, summed per MPAIR label and sorted by label
+  // (MatchOptions::matched_adjacency).
+  AdjSums adj_sums(std::uint32_t t, const std::uint32_t* nodes, std::size_t count,
+                   std::vector<std::pair<std::uint32_t, Attribute>>* matched = nullptr) {
     const PreparedMrg& g = *g_[t];
     auto& sd = sc_.side[t];
     AdjSums sums{};
+    if (matched) matched->clear();
+    // adj(i) holds no repeats, so one member needs no stamps.
     const std::uint32_t now = count > 1 ? sd.next_stamp() : 0;
     for (std::size_t k = 0; k < count; ++k) {
       const auto nb = g.adj(nodes[k]);
       const auto slots = g.adj_slots(nodes[k]);
       for (std::size_t j = 0; j < nb.size(); ++j) {
         const std::uint32_t y = nb[j];
-        if (sd.state[y] != k_in_nlist) continue;
+        const bool in_nlist = sd.state[y] == k_in_nlist;
+        if (!in_nlist && !(matched && sd.state[y] == k_matched)) continue;
         if (count > 1) {
           if (sd.stamp[y] == now) continue;
           sd.stamp[y] = now;
         }
-        sums[slots[j]] += g.attr(y);
+        if (in_nlist)
+          sums[slots[j]] += g.attr(y);
+        else
+          matched->emplace_back(sd.pair_of[y], g.attr(y));
       }
     }
+    if (matched) combine_by_label(*matched);
     return sums;
   }
 
-  // Neighbours of a set of nodes of side t that are in MPAIR, summed per
-  // MPAIR label and sorted by label; a neighbour of several members counts once.
-  void matched_sums(std::uint32_t t, const std::uint32_t* nodes, std::size_t count,
-                    std::vector<std::pair<std::uint32_t, Attribute>>& out) {
-    const PreparedMrg& g = *g_[t];
-    auto& sd = sc_.side[t];
-    out.clear();
-    const std::uint32_t now = sd.next_stamp();
-    for (std::size_t k = 0; k < count; ++k)
-      for (std::uint32_t y : g.adj(nodes[k])) {
-        if (sd.state[y] != k_matched || sd.stamp[y] == now) continue;
-        sd.stamp[y] = now;
-        out.emplace_back(sd.pair_of[y], g.attr(y));
-      }
+  // Sorts (label, attribute) entries and sums those of one label.
+  static void combine_by_label(std::vector<std::pair<std::uint32_t, Attribute>>& out) {
     // Total order (label, a, l): equal keys are equal values, so sums do not depend on the sort.
     std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
       if (x.first != y.first) return x.first < y.first;
@@ -300,13 +298,11 @@ private:
     const PreparedMrg& g = *g_[o];
     Attribute sum;
     for (std::uint32_t c : sc_.cur_set) sum += g.attr(c);
-    const AdjSums adj_set = adj_sums(o, sc_.cur_set.data(), sc_.cur_set.size());
+    auto* matched = matched_adj_ ? &sc_.matched_n : nullptr;
+    const AdjSums adj_set = adj_sums(o, sc_.cur_set.data(), sc_.cur_set.size(), matched);
     ++st_.sets_tried;
     double v = mat(am, adj_m, sum, adj_set);
-    if (matched_adj_) {
-      matched_sums(o, sc_.cur_set.data(), sc_.cur_set.size(), sc_.matched_n);
-      v -= matched_loss(sc_.matched_m, sc_.matched_n);
-    }
+    if (matched) v -= matched_loss(sc_.matched_m, *matched);
     consider(v, sc_.cur_set);
   }
 
@@ -384,18 +380,15 @@ private:
     }
 
     const Attribute& am = gs.attr(m);
-    const AdjSums adj_m = adj_sums(s, &m, 1);
+    const AdjSums adj_m = adj_sums(s, &m, 1, matched_adj_ ? &sc_.matched_m : nullptr);
     best_set_size_ = 0;
     best_mat_ = 0;
-    if (matched_adj_) matched_sums(s, &m, 1, sc_.matched_m);
     for (std::uint32_t c : sc_.cand) {
       sc_.cur_set.assign(1, c);
       ++st_.singles_tried;
-      double v = mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1));
-      if (matched_adj_) {
-        matched_sums(o, &c, 1, sc_.matched_n);
-        v -= matched_loss(sc_.matched_m, sc_.matched_n);
-      }
+      auto* matched = matched_adj_ ? &sc_.matched_n : nullptr;
+      double v = mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1, matched));
+      if (matched) v -= matched_loss(sc_.matched_m, *matched);
       consider(v, sc_.cur_set);
     }
     if (sets_ && sc_.cand.size() >= 2) try_boundary_sets(o, am, adj_m);

@@ -42,28 +42,21 @@ Topology topology_of(const TriMesh& mesh) {
     for (int k = 0; k < 3; ++k) edges.emplace_back(std::minmax(tri[k], tri[(k + 1) % 3]));
   }
   std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   t.unused.assign(n, 1);
   for (const Triangle& tri : t.triangles)
     for (std::uint32_t v : tri) t.unused[v] = 0;
-  std::vector<std::uint32_t> degree(n, 0);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const auto [a, b] = edges[i];
-    ++degree[a];
-    ++degree[b];
-    i = j;
-  }
   t.row.assign(n + 1, 0);
-  for (std::size_t v = 0; v < n; ++v) t.row[v + 1] = t.row[v] + degree[v];
+  for (const auto& [a, b] : edges) ++t.row[a + 1], ++t.row[b + 1];
+  for (std::size_t v = 0; v < n; ++v) t.row[v + 1] += t.row[v];
   t.col.resize(t.row[n]);
   std::vector<std::uint32_t> fill(t.row.begin(), t.row.end() - 1);
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // Edges (a, b), a < b, sorted: row v receives its a < v (from earlier
+  // edges) in increasing order, then its b > v in increasing order: sorted.
   for (const auto& [a, b] : edges) {
-    t.col[fill[a]++] = b;  // edges are sorted, so each row comes out sorted
+    t.col[fill[a]++] = b;
     t.col[fill[b]++] = a;
   }
-  for (std::size_t v = 0; v < n; ++v) std::sort(t.col.begin() + t.row[v], t.col.begin() + t.row[v + 1]);
   t.slots.resize(t.triangles.size());
   for (std::size_t i = 0; i < t.triangles.size(); ++i) {
     const Triangle& tri = t.triangles[i];
@@ -153,7 +146,6 @@ SmoothResult smooth_mesh(const TriMesh& mesh, const SmoothOptions& options) {
   SmoothResult result;
   result.mesh = mesh;
   const Topology topo = topology_of(mesh);
-  result.fixed_vertices = static_cast<std::size_t>(std::count(topo.unused.begin(), topo.unused.end(), 1));
   if (options.scale == 0 || topo.triangles.empty()) {
     result.fixed_vertices = n;
     return result;
