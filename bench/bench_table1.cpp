@@ -193,14 +193,11 @@ int main(int argc, char** argv) {
   }
   fmt::print("(* = same model)\n\n");
 
-  double cross_max = 0;
-  std::size_t ci = 0, cj = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (entries[i].model != entries[j].model && sim[i][j] > cross_max) cross_max = sim[i][j], ci = i, cj = j;
-  fmt::print("largest SIM between different models: {:.4f} ({} vs {})\n", cross_max, label(entries[ci]),
-             label(entries[cj]));
-  const std::array<double, kVariantCount> need = {1.0, 0.99, 0.94, 0.93};
+  const CrossModelMax cross = largest_cross_model_sim(entries, sim);
+  const double cross_max = cross.sim;
+  fmt::print("largest SIM between different models: {:.4f} ({} vs {})\n", cross_max, label(entries[cross.i]),
+             label(entries[cross.j]));
+  const auto& need = kRequired;
   bool all = true;
   for (std::size_t m = 0; m < models.size(); ++m) {
     const std::size_t o = m * kVariantCount;

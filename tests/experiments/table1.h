@@ -89,6 +89,24 @@ struct Entry {
   PipelineResult built;
 };
 
+/// The criterion per variant: SIM(orig, variant) >= this (and above
+/// every different-model SIM). Paper: 0.98, 0.94, 0.95.
+inline constexpr std::array<double, kVariantCount> kRequired = {1.0, 0.99, 0.94, 0.93};
+
+/// The largest SIM between entries of different models, and that pair (i < j).
+struct CrossModelMax {
+  double sim = 0;
+  std::size_t i = 0, j = 0;
+};
+inline CrossModelMax largest_cross_model_sim(const std::vector<Entry>& entries,
+                                             const std::vector<std::vector<double>>& sim) {
+  CrossModelMax best;
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    for (std::size_t j = i + 1; j < entries.size(); ++j)
+      if (entries[i].model != entries[j].model && sim[i][j] > best.sim) best = {sim[i][j], i, j};
+  return best;
+}
+
 /// SIM for every pair of entries (symmetric, 1 on the diagonal by matching).
 inline std::vector<std::vector<double>> similarity_matrix(const std::vector<Entry>& entries,
                                                           const MatchOptions& options = {}) {

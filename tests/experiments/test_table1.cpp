@@ -60,7 +60,7 @@ struct Table {
   // Paper: (a) vs (b) 0.98.
   void expect_transformed_at_least_099() const {
     for (std::size_t m = 0; m < kModels.size(); ++m)
-      EXPECT_GE(at(m, kOriginal, kTransformed), 0.99) << name(m, kTransformed);
+      EXPECT_GE(at(m, kOriginal, kTransformed), kRequired[kTransformed]) << name(m, kTransformed);
   }
   // Paper: (c) vs (d) 0.94.
   void expect_simplified_at_least_094() const {
@@ -69,28 +69,23 @@ struct Table {
                            static_cast<double>(entries[m * kVariantCount + kOriginal].vertices);
       EXPECT_GT(ratio, 0.10) << name(m, kSimplified) << ": not simplified to about 1/8 of the vertices";
       EXPECT_LT(ratio, 0.15) << name(m, kSimplified) << ": not simplified to about 1/8 of the vertices";
-      EXPECT_GE(at(m, kOriginal, kSimplified), 0.94) << name(m, kSimplified);
+      EXPECT_GE(at(m, kOriginal, kSimplified), kRequired[kSimplified]) << name(m, kSimplified);
     }
   }
   // Paper: (e) vs (f) 0.95.
   void expect_noisy_at_least_093() const {
     for (std::size_t m = 0; m < kModels.size(); ++m)
-      EXPECT_GE(at(m, kOriginal, kNoisy), 0.93) << name(m, kNoisy);
+      EXPECT_GE(at(m, kOriginal, kNoisy), kRequired[kNoisy]) << name(m, kNoisy);
   }
   // Paper: every same-object pair (>= 0.94) above every other entry (<= 0.76).
   void expect_same_model_above_every_different_model() const {
-    double cross = 0;
-    std::string cross_pair;
-    for (std::size_t i = 0; i < entries.size(); ++i)
-      for (std::size_t j = i + 1; j < entries.size(); ++j)
-        if (entries[i].model != entries[j].model && sim[i][j] > cross) {
-          cross = sim[i][j];
-          cross_pair = fmt::format("{} {} vs {} {}", entries[i].model, kVariantNames[entries[i].variant],
-                                   entries[j].model, kVariantNames[entries[j].variant]);
-        }
+    const CrossModelMax cross = largest_cross_model_sim(entries, sim);
+    const Entry &x = entries[cross.i], &y = entries[cross.j];
+    const std::string cross_pair =
+        fmt::format("{} {} vs {} {}", x.model, kVariantNames[x.variant], y.model, kVariantNames[y.variant]);
     for (std::size_t m = 0; m < kModels.size(); ++m)
       for (std::size_t v : {kTransformed, kSimplified, kNoisy})
-        EXPECT_GT(at(m, kOriginal, v), cross) << name(m, v) << " is not above " << cross_pair;
+        EXPECT_GT(at(m, kOriginal, v), cross.sim) << name(m, v) << " is not above " << cross_pair;
   }
 };
 
