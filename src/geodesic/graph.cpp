@@ -1,7 +1,6 @@
 #include "geodesic/graph.h"
 
 #include <fmt/format.h>
-#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cassert>
@@ -52,17 +51,16 @@ GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const Weighted
   if (n > std::numeric_limits<std::uint32_t>::max() - 1)
     throw InputError(fmt::format("mesh: {} vertices exceed the 32-bit index range", n));
 
-  std::vector<KeyedEdge> edges;
-  edges.reserve(3 * mesh.triangle_count() + extra_edges.size());
+  // Edges bucketed by their lower vertex (a counting sort), each bucket then
+  // sorted by (higher vertex, length): the order of one global sort by
+  // (low, high, length) at O(E) cost instead of O(E log E).
+  std::vector<std::uint32_t> bucket_start(n + 1, 0);
   for (const Triangle& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[k], b = t[(k + 1) % 3];
       if (a >= n || b >= n)
         throw InputError(fmt::format("mesh: triangle vertex index {} out of range ({} vertices)", std::max(a, b), n));
-      if (a == b) continue;
-      const double length = distance(mesh.positions[a], mesh.positions[b]);
-      if (!std::isfinite(length)) throw InputError(fmt::format("mesh: vertex {} or {} has a non-finite coordinate", a, b));
-      edges.push_back({edge_key(a, b), length});
+      if (a != b) ++bucket_start[std::min(a, b) + 1];
     }
   for (const WeightedEdge& e : extra_edges) {
     if (e.u >= n || e.v >= n)
@@ -70,17 +68,36 @@ GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const Weighted
                                    e.v, n));
     if (!(e.length >= 0) || !std::isfinite(e.length))
       throw InputError(fmt::format("short-cut edge ({}, {}): length {} is negative or not finite", e.u, e.v, e.length));
-    if (e.u == e.v) continue;
-    edges.push_back({edge_key(e.u, e.v), e.length});
+    if (e.u != e.v) ++bucket_start[std::min(e.u, e.v) + 1];
   }
-  // Sort by key then length, keep the first (shortest) of each key.
+  for (std::size_t v = 0; v < n; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<KeyedEdge> edges(bucket_start[n]);
+  {
+    std::vector<std::uint32_t> fill(bucket_start.begin(), bucket_start.end() - 1);
+    for (const Triangle& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+        if (a == b) continue;
+        const double length = distance(mesh.positions[a], mesh.positions[b]);
+        if (!std::isfinite(length))
+          throw InputError(fmt::format("mesh: vertex {} or {} has a non-finite coordinate", a, b));
+        edges[fill[std::min(a, b)]++] = {edge_key(a, b), length};
+      }
+    for (const WeightedEdge& e : extra_edges)
+      if (e.u != e.v) edges[fill[std::min(e.u, e.v)]++] = {edge_key(e.u, e.v), e.length};
+  }
   // Entries equal under this order are equal values, so any sort gives this result.
-  tbb::parallel_sort(edges.begin(), edges.end(), [](const KeyedEdge& x, const KeyedEdge& y) {
+  const auto by_key_then_length = [](const KeyedEdge& x, const KeyedEdge& y) {
     return x.key != y.key ? x.key < y.key : x.length < y.length;
-  });
-  edges.erase(std::unique(edges.begin(), edges.end(),
-                          [](const KeyedEdge& x, const KeyedEdge& y) { return x.key == y.key; }),
-              edges.end());
+  };
+  std::size_t kept = 0;  // keep the first (shortest) of each key, compacting in place
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto first = edges.begin() + bucket_start[v], last = edges.begin() + bucket_start[v + 1];
+    std::sort(first, last, by_key_then_length);
+    for (auto it = first; it != last; ++it)
+      if (it == first || it->key != (it - 1)->key) edges[kept++] = *it;
+  }
+  edges.resize(kept);
   if (edges.size() > (std::size_t{1} << 31))
     throw InputError(fmt::format("mesh: {} edges exceed the supported 2^31", edges.size()));
 
