@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "common/error.h"
 #include "geodesic/bases.h"
 #include "geodesic/dijkstra.h"
+#include "geodesic/sweep.h"
 
 namespace topomatch {
 namespace {
@@ -20,6 +22,13 @@ namespace {
 // Bases per chunk. Fixed, so the order of floating-point additions (within a
 // chunk in base order, then chunks in chunk order) never depends on threads.
 constexpr std::size_t kBasesPerChunk = 8;
+
+// SweepDistances for graphs up to this many vertices (64 bytes of labels
+// each: 4 MB, within the caches), with a budget of this much work per vertex
+// of the range (about the break-even with 16 Dijkstra searches, measured:
+// docs/geodesic.md, "Sweeps").
+constexpr std::size_t kMaxSweepVertices = std::size_t{1} << 16;
+constexpr std::uint32_t kSweepBudget = 20;
 
 // One chunk's partial sums: dense values over the components its bases lie
 // in (each component is one contiguous range of the locality-ordered graph),
@@ -112,40 +121,83 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
     if (result.base_areas[i] > 0) active.push_back(i);
   const std::size_t chunks = (active.size() + kBasesPerChunk - 1) / kBasesPerChunk;
 
-  // Chunks are computed a group at a time, into as many buffers as the group
-  // has chunks; the group size only affects scheduling, never the result.
+  // Chunks are computed a batch (two chunks, SweepDistances::kLanes bases)
+  // at a time, a group of batches at a time, into one buffer per chunk of
+  // the group; the group size only affects scheduling, never the result.
+  constexpr std::size_t kChunksPerBatch = SweepDistances::kLanes / kBasesPerChunk;
+  static_assert(kChunksPerBatch * kBasesPerChunk == SweepDistances::kLanes);
+  const std::size_t batches = (chunks + kChunksPerBatch - 1) / kChunksPerBatch;
   const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-  const std::size_t group = std::max<std::size_t>(1, std::min(chunks, 2 * threads));
-  std::vector<ChunkSums> slots(group);
+  const std::size_t group = std::max<std::size_t>(1, std::min(batches, 2 * threads));
+  std::vector<ChunkSums> slots(group * kChunksPerBatch);
   tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
+  tbb::enumerable_thread_specific<SweepDistances> sweeps([&ordered] { return SweepDistances(ordered); });
+  const std::size_t batch_bases = SweepDistances::kLanes;
+  // Sweeps on small graphs only (their labels stay in the caches), and only
+  // while they are cheaper: after a batch exceeds the budget, the batches
+  // not yet started use Dijkstra. Which batches sweep can depend on timing,
+  // but not the result: both give the exact distances, summed in the same
+  // order.
+  std::atomic<bool> use_sweeps = n <= kMaxSweepVertices;
 
-  std::vector<double> mu(n, 0.0);  // by new id
-  for (std::size_t first = 0; first < chunks; first += group) {
-    const std::size_t last = std::min(chunks, first + group);
-    tbb::parallel_for(first, last, [&](std::size_t c) {
-      ChunkSums& s = slots[c - first];
+  // Bases [first, last) of `active` into the chunk buffers of their batch.
+  auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots) {
+    const std::size_t first = b * batch_bases, last = std::min(active.size(), first + batch_bases);
+    for (std::size_t c = 0; c < kChunksPerBatch; ++c) {
+      ChunkSums& s = batch_slots[c];
       if (s.sum.empty()) {
         s.sum.assign(n, 0.0);
         s.component_touched.assign(comps.count, 0);
       }
-      Dijkstra& search = searches.local();
-      const std::size_t end = std::min(active.size(), (c + 1) * kBasesPerChunk);
-      for (std::size_t k = c * kBasesPerChunk; k < end; ++k) {
-        const std::uint32_t i = active[k];
-        const double a = result.base_areas[i];
-        const std::uint32_t base = ordered_bases[i];
-        const std::uint32_t comp = ordered_component[base];
-        // An unlimited search reaches exactly its component: one dense range.
-        search.run_component(base);
-        if (!s.component_touched[comp]) {
-          s.component_touched[comp] = 1;
-          s.touched.push_back(comp);
-        }
-        search.take_scaled_distances(begin[comp], begin[comp + 1], a, s.sum.data());
+    }
+    auto touch = [&](ChunkSums& s, std::uint32_t comp) {
+      if (!s.component_touched[comp]) {
+        s.component_touched[comp] = 1;
+        s.touched.push_back(comp);
       }
-    });
-    for (std::size_t c = first; c < last; ++c) {  // chunk order
-      ChunkSums& s = slots[c - first];
+    };
+    if (use_sweeps.load(std::memory_order_relaxed)) {
+      std::uint32_t sources[SweepDistances::kLanes];
+      std::uint32_t lo = static_cast<std::uint32_t>(n), hi = 0;
+      for (std::size_t k = first; k < last; ++k) {
+        const std::uint32_t base = ordered_bases[active[k]];
+        const std::uint32_t comp = ordered_component[base];
+        sources[k - first] = base;
+        lo = std::min(lo, begin[comp]);
+        hi = std::max(hi, begin[comp + 1]);
+      }
+      SweepDistances& lanes = sweeps.local();
+      if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kSweepBudget} * (hi - lo))) {
+        for (std::size_t k = first; k < last; ++k) {  // base order within each chunk
+          ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
+          const double a = result.base_areas[active[k]];
+          const std::uint32_t comp = ordered_component[sources[k - first]];
+          const auto lane = static_cast<unsigned>(k - first);
+          touch(s, comp);
+          for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v)
+            s.sum[v] += static_cast<double>(lanes.distance(v, lane)) * a;
+        }
+        return;
+      }
+      use_sweeps.store(false, std::memory_order_relaxed);
+    }
+    Dijkstra& search = searches.local();
+    for (std::size_t k = first; k < last; ++k) {
+      ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
+      const std::uint32_t i = active[k];
+      const std::uint32_t base = ordered_bases[i];
+      const std::uint32_t comp = ordered_component[base];
+      // An unlimited search reaches exactly its component: one dense range.
+      search.run_component(base);
+      touch(s, comp);
+      search.take_scaled_distances(begin[comp], begin[comp + 1], result.base_areas[i], s.sum.data());
+    }
+  };
+
+  std::vector<double> mu(n, 0.0);  // by new id
+  auto merge = [&](std::size_t first_batch, std::size_t last_batch) {
+    for (std::size_t c = first_batch * kChunksPerBatch; c < std::min(chunks, last_batch * kChunksPerBatch); ++c) {
+      ChunkSums& s = slots[c - first_batch * kChunksPerBatch];  // chunk order
       for (std::uint32_t comp : s.touched) {
         for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v) {
           mu[v] += s.sum[v];
@@ -155,6 +207,12 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
       }
       s.touched.clear();
     }
+  };
+  for (std::size_t first = 0; first < batches; first += group) {
+    const std::size_t last = std::min(batches, first + group);
+    tbb::parallel_for(first, last,
+                      [&](std::size_t b) { compute_batch(b, slots.data() + (b - first) * kChunksPerBatch); });
+    merge(first, last);
   }
   result.mu.resize(n);
   for (std::size_t v = 0; v < n; ++v) result.mu[v] = mu[new_id[v]] * ordered.unit;

@@ -31,9 +31,12 @@ struct MuResult {
 };
 
 /// Computes mu and mu_n on every vertex of `mesh` (section 3 and 4.1):
-/// bases from a radius-limited search (select_bases), then one unlimited
-/// Dijkstra per base of positive area over mesh edges plus `extra_edges`
-/// (the short-cut edges of mesh/shortcut.h, or none). Each connected
+/// bases from a radius-limited search (select_bases), then the graph
+/// distances from every base of positive area over mesh edges plus
+/// `extra_edges` (the short-cut edges of mesh/shortcut.h, or none): on graphs
+/// of up to 65,536 vertices 16 bases at a time by SweepDistances, falling
+/// back to one Dijkstra per base where that is cheaper; the distances are
+/// exact either way, so the result does not depend on which was used. Each connected
 /// component (connected_components) is treated as its own surface: its own
 /// r, mu summed over the bases in it, mu_n with its own min and max; a component whose max mu is 0 (one vertex,
 /// zero area) gets mu_n = 0. Every value is finite and mu_n is in [0, 1].
@@ -42,8 +45,8 @@ struct MuResult {
 /// bit for bit for any thread count. The searches run on a locality-ordered
 /// copy of the graph (locality_order, permute_graph; docs/performance.md);
 /// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
-/// bytes per vertex for p threads (+8 p after a 64-bit label fallback), and
-/// the result.
+/// bytes per vertex for p threads (+8 p after a 64-bit label fallback; +65 p
+/// with sweeps), and the result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or
 /// coordinate is invalid, an extra edge is invalid (build_geodesic_graph) or
 /// base_radius_factor is not finite and > 0.
