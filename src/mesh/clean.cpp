@@ -24,13 +24,32 @@ struct PositionKey {
   auto operator<=>(const PositionKey&) const = default;
 };
 
-// A triangle's sorted corners and its index: sorting groups repeats with
+// A triangle's sorted corners and its index, packed most significant first
+// (two words compare faster than four fields): sorting groups repeats with
 // the first one in triangle order first.
 struct TriangleKey {
-  std::array<std::uint32_t, 3> corners;
-  std::uint32_t index;
+  std::uint64_t high;  // corners 0 and 1
+  std::uint64_t low;   // corner 2 and the index
   auto operator<=>(const TriangleKey&) const = default;
+  bool same_corners(const TriangleKey& o) const { return high == o.high && low >> 32 == o.low >> 32; }
+  std::uint32_t index() const { return static_cast<std::uint32_t>(low); }
 };
+
+TriangleKey triangle_key(std::array<std::uint32_t, 3> c, std::uint32_t index) {
+  std::sort(c.begin(), c.end());
+  return {std::uint64_t{c[0]} << 32 | c[1], std::uint64_t{c[2]} << 32 | index};
+}
+
+// Below this many keys a parallel sort costs more than it saves (task
+// start-up, waking the workers). Keys are distinct, so either sort gives the
+// same order.
+constexpr std::size_t kParallelSortMin = std::size_t{1} << 16;
+
+template <class T>
+void sort_keys(std::vector<T>& keys) {
+  if (keys.size() < kParallelSortMin) std::sort(keys.begin(), keys.end());
+  else tbb::parallel_sort(keys.begin(), keys.end());
+}
 
 }  // namespace
 
@@ -53,7 +72,7 @@ CleanResult clean_mesh(const TriMesh& mesh) {
       const Vec3& p = mesh.positions[i];
       keys[i] = {bits(p[0]), bits(p[1]), bits(p[2]), static_cast<std::uint32_t>(i)};
     }
-    tbb::parallel_sort(keys.begin(), keys.end());
+    sort_keys(keys);
     for (std::size_t i = 0; i < n; ++i) {
       const bool same = i > 0 && keys[i].x == keys[i - 1].x && keys[i].y == keys[i - 1].y && keys[i].z == keys[i - 1].z;
       rep[keys[i].index] = same ? rep[keys[i - 1].index] : keys[i].index;
@@ -79,17 +98,15 @@ CleanResult clean_mesh(const TriMesh& mesh) {
       ++result.dropped_triangles;
       continue;
     }
-    TriangleKey key{w, static_cast<std::uint32_t>(i)};
-    std::sort(key.corners.begin(), key.corners.end());
-    tri_keys.push_back(key);
+    tri_keys.push_back(triangle_key(w, static_cast<std::uint32_t>(i)));
   }
-  tbb::parallel_sort(tri_keys.begin(), tri_keys.end());
+  sort_keys(tri_keys);
   for (std::size_t k = 0; k < tri_keys.size(); ++k) {
-    if (k > 0 && tri_keys[k].corners == tri_keys[k - 1].corners) {
+    if (k > 0 && tri_keys[k].same_corners(tri_keys[k - 1])) {
       ++result.dropped_triangles;
       continue;
     }
-    keep[tri_keys[k].index] = 1;
+    keep[tri_keys[k].index()] = 1;
   }
   std::vector<TriangleKey>().swap(tri_keys);
   std::vector<Triangle> kept;
@@ -102,6 +119,9 @@ CleanResult clean_mesh(const TriMesh& mesh) {
     for (std::uint32_t v : t) used[v] = 1;
   constexpr std::uint32_t kNone = ~std::uint32_t{0};
   std::vector<std::uint32_t> new_index(n, kNone);
+  std::size_t kept_vertices = 0;
+  for (std::size_t i = 0; i < n; ++i) kept_vertices += rep[i] == i && used[i];
+  result.mesh.positions.reserve(kept_vertices);
   for (std::size_t i = 0; i < n; ++i) {
     if (rep[i] != i) continue;
     if (!used[i]) {

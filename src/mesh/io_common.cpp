@@ -16,10 +16,19 @@ void throw_input_error(std::string_view name, std::string_view reason) {
 }
 
 bool looks_binary(std::string_view text) {
-  return std::any_of(text.begin(), text.end(), [](char ch) {
-    auto c = static_cast<unsigned char>(ch);
-    return c < 0x20 && c != '\t' && c != '\n' && c != '\v' && c != '\f' && c != '\r';
-  });
+  // Branch-free over blocks so that the compiler vectorises it; a whole text
+  // file is scanned, and byte-wise early exit cost ~7 instructions per byte.
+  constexpr std::size_t kBlock = 4096;
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  for (std::size_t start = 0; start < text.size(); start += kBlock) {
+    const std::size_t end = std::min(text.size(), start + kBlock);
+    unsigned bad = 0;
+    // Control bytes other than \t \n \v \f \r (9 ... 13).
+    for (std::size_t i = start; i < end; ++i)
+      bad |= static_cast<unsigned>(p[i] < 0x20) & static_cast<unsigned>(static_cast<unsigned char>(p[i] - 9) > 4);
+    if (bad) return true;
+  }
+  return false;
 }
 
 std::string to_lower(std::string_view s) {
@@ -32,6 +41,66 @@ std::string to_lower(std::string_view s) {
 // ---------------------------------------------------------------- numbers
 
 namespace {
+
+// Whitespace as TextReader and the token scanners see it.
+constexpr std::array<bool, 256> kSpace = [] {
+  std::array<bool, 256> t{};
+  for (unsigned char c : {' ', '\t', '\r', '\n', '\f', '\v'}) t[c] = true;
+  return t;
+}();
+bool is_space(char c) { return kSpace[static_cast<unsigned char>(c)]; }
+bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// The common case of a decimal number, exactly (Clinger's fast path, which
+// from_chars takes too): [+-]digits[.digits][(e|E)[+-]digits] with at most 19
+// digits, whose value is an integer m <= 2^53 times 10^k with |k| <= 22. m
+// and 10^k are exact doubles, so one correctly rounded product or quotient
+// is the correctly rounded value from_chars returns. Returns the end of the
+// number, or nullptr when anything else decides (from_chars does then).
+const char* parse_simple_double(const char* p, const char* end, double& value) {
+  bool negative = false;
+  if (p != end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  std::uint64_t m = 0;
+  int digits = 0;
+  const char* q = p;
+  for (; q != end && is_digit(*q); ++q) {
+    if (++digits > 19) return nullptr;
+    m = m * 10 + static_cast<unsigned>(*q - '0');
+  }
+  if (q == p) return nullptr;
+  int exponent = 0;
+  if (q != end && *q == '.') {
+    const char* fraction = ++q;
+    for (; q != end && is_digit(*q); ++q) {
+      if (++digits > 19) return nullptr;
+      m = m * 10 + static_cast<unsigned>(*q - '0');
+    }
+    if (q == fraction) return nullptr;
+    exponent = -static_cast<int>(q - fraction);
+  }
+  if (q != end && (*q == 'e' || *q == 'E')) {
+    ++q;
+    bool negative_exponent = false;
+    if (q != end && (*q == '-' || *q == '+')) negative_exponent = *q++ == '-';
+    const char* first = q;
+    int e = 0;
+    for (; q != end && is_digit(*q); ++q) {
+      if (q - first >= 3) return nullptr;
+      e = e * 10 + (*q - '0');
+    }
+    if (q == first) return nullptr;
+    exponent += negative_exponent ? -e : e;
+  }
+  if (m > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return nullptr;
+  const double x = static_cast<double>(m);
+  const double v = exponent < 0 ? x / kPow10[-exponent] : x * kPow10[exponent];
+  value = negative ? -v : v;
+  return q;
+}
+
 std::string_view strip_plus(std::string_view t) {
   // from_chars rejects a leading '+', which real files do write.
   if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
@@ -40,6 +109,8 @@ std::string_view strip_plus(std::string_view t) {
 }  // namespace
 
 bool parse_double(std::string_view token, double& value) {
+  const char* end = token.data() + token.size();
+  if (parse_simple_double(token.data(), end, value) == end) return true;
   std::string_view t = strip_plus(token);
   if (t.empty()) return false;
   auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -56,6 +127,17 @@ bool parse_double(std::string_view token, double& value) {
 }
 
 bool parse_int(std::string_view token, std::int64_t& value) {
+  // Fast path: [-]digits, at most 18 digits (no overflow).
+  const std::size_t sign = !token.empty() && token[0] == '-';
+  if (token.size() > sign && token.size() - sign <= 18) {
+    std::int64_t v = 0;
+    std::size_t i = sign;
+    for (; i < token.size() && is_digit(token[i]); ++i) v = v * 10 + (token[i] - '0');
+    if (i == token.size()) {
+      value = sign ? -v : v;
+      return true;
+    }
+  }
   std::string_view t = strip_plus(token);
   if (t.empty()) return false;
   auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -100,14 +182,23 @@ bool TextReader::at_end() {
 }
 
 namespace {
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+// A token ends at whitespace or at the comment character (none when it is NUL:
+// ' ' stands in for it then, being whitespace already).
+const char* token_end(const char* p, const char* end, char comment) {
+  const char stop = comment != '\0' ? comment : ' ';
+  while (p != end && !is_space(*p) && *p != stop) ++p;
+  return p;
+}
+bool ends_token(const char* p, const char* end, char comment) {
+  return p == end || is_space(*p) || (comment != '\0' && *p == comment);
+}
 }  // namespace
 
 std::string_view TextReader::token(std::string_view what) {
   skip_blank(true);
   if (p_ == end_) fail(fmt::format("unexpected end of file: expected {} (truncated file?)", what));
   const char* start = p_;
-  while (p_ != end_ && !is_space(*p_) && !(comment_ != '\0' && *p_ == comment_)) ++p_;
+  p_ = token_end(p_, end_, comment_);
   return {start, static_cast<std::size_t>(p_ - start)};
 }
 
@@ -115,7 +206,7 @@ std::string_view TextReader::token_on_line() {
   skip_blank(false);
   if (p_ == end_ || *p_ == '\n') return {};
   const char* start = p_;
-  while (p_ != end_ && !is_space(*p_) && !(comment_ != '\0' && *p_ == comment_)) ++p_;
+  p_ = token_end(p_, end_, comment_);
   return {start, static_cast<std::size_t>(p_ - start)};
 }
 
@@ -138,18 +229,49 @@ std::string shown(std::string_view token) {
 }
 }  // namespace
 
-double TextReader::read_double(std::string_view what) {
-  std::string_view t = token(what);
+namespace {
+// The general paths, out of line so that the fast paths above them need no
+// stack frame.
+[[gnu::noinline]] double read_double_token(TextReader& r, std::string_view what) {
+  std::string_view t = r.token(what);
   double v = 0;
-  if (!parse_double(t, v)) fail(fmt::format("invalid {} '{}'", what, shown(t)));
+  if (!parse_double(t, v)) r.fail(fmt::format("invalid {} '{}'", what, shown(t)));
   return v;
+}
+[[gnu::noinline]] std::uint64_t read_uint_token(TextReader& r, std::string_view what) {
+  std::string_view t = r.token(what);
+  std::uint64_t v = 0;
+  if (!parse_uint(t, v)) r.fail(fmt::format("invalid {} '{}'", what, shown(t)));
+  return v;
+}
+}  // namespace
+
+double TextReader::read_double(std::string_view what) {
+  // Numbers are mostly separated by one space; skip_blank for anything else.
+  if (p_ != end_ && *p_ == ' ') ++p_;
+  if (p_ == end_ || !(is_digit(*p_) || *p_ == '-') || *p_ == comment_) skip_blank(true);
+  double fast = 0;
+  if (const char* stop = parse_simple_double(p_, end_, fast); stop && ends_token(stop, end_, comment_)) {
+    p_ = stop;
+    return fast;
+  }
+  return read_double_token(*this, what);
 }
 
 std::uint64_t TextReader::read_uint(std::string_view what) {
-  std::string_view t = token(what);
-  std::uint64_t v = 0;
-  if (!parse_uint(t, v)) fail(fmt::format("invalid {} '{}'", what, shown(t)));
-  return v;
+  // Numbers are mostly separated by one space; skip_blank for anything else.
+  if (p_ != end_ && *p_ == ' ') ++p_;
+  if (p_ == end_ || !is_digit(*p_) || *p_ == comment_) skip_blank(true);
+  // Fast path: up to 19 digits (no overflow) ending the token.
+  const char* q = p_;
+  const char* limit = q + std::min<std::ptrdiff_t>(end_ - q, 19);
+  std::uint64_t fast = 0;
+  for (; q != limit && is_digit(*q); ++q) fast = fast * 10 + static_cast<unsigned>(*q - '0');
+  if (q != p_ && ends_token(q, end_, comment_)) {
+    p_ = q;
+    return fast;
+  }
+  return read_uint_token(*this, what);
 }
 
 std::int64_t TextReader::read_int(std::string_view what) {

@@ -75,21 +75,24 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
       r.fail(fmt::format("vertex {} has a NaN or Inf coordinate", i));
     r.skip_line();  // colours, normals, texture coordinates
   }
-  PolygonSoup soup;
+  // Every vertex is known before the faces: each face is triangulated as it
+  // is read, in file order (the same triangles as collecting them first).
+  mesh.triangles.reserve(nf);  // nf is bounded by the bytes present (above)
+  std::vector<std::uint32_t> face;
   for (std::uint64_t f = 0; f < nf; ++f) {
     const std::uint64_t k = r.read_uint("face vertex count");
     if (k < 3) r.fail(fmt::format("face {} has {} vertices (at least 3 needed)", f, k));
     if (k > r.remaining()) r.fail(fmt::format("face {} claims {} vertices (truncated or wrong counts)", f, k));
+    face.clear();
     for (std::uint64_t j = 0; j < k; ++j) {
       const std::uint64_t idx = r.read_uint("vertex index");
       if (idx >= nv) r.fail(fmt::format("face {}: vertex index {} out of range ({} vertices)", f, idx, nv));
-      soup.indices.push_back(static_cast<std::uint32_t>(idx));
+      face.push_back(static_cast<std::uint32_t>(idx));
     }
-    soup.offsets.push_back(soup.indices.size());
+    triangulate_polygon(mesh.positions, face, mesh.triangles);
     r.skip_line();  // face colour
   }
   if (!r.at_end()) r.fail("data after the last face (wrong counts?)");
-  triangulate_soup(mesh.positions, soup, mesh.triangles);
   return mesh;
 }
 
