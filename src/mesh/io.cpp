@@ -1,4 +1,4 @@
-// load_mesh / save_mesh: format dispatch, gzip, assimp for the other formats, writers.
+// load_mesh / save_mesh: format dispatch, gzip, writers (assimp for the other formats: io_assimp.cpp).
 
 #include "mesh/io.h"
 
@@ -10,14 +10,8 @@
 #include <limits>
 #include <system_error>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <fmt/format.h>
 #include <zlib.h>
 
@@ -104,175 +98,6 @@ std::vector<std::byte> gzip(std::span<const std::byte> bytes, std::string_view n
   return out;
 }
 
-// ---------------------------------------------------------------- assimp
-
-bool assimp_supports(std::string_view extension) {
-  static const Assimp::Importer importer;
-  return importer.IsExtensionSupported(fmt::format(".{}", extension));
-}
-
-namespace {
-
-void append_mesh(const aiScene& scene, unsigned index, const aiMatrix4x4& transform, TriMesh& mesh,
-                 std::string_view name) {
-  if (index >= scene.mNumMeshes || !scene.mMeshes[index]) throw_input_error(name, "scene refers to a missing mesh");
-  const aiMesh& in = *scene.mMeshes[index];
-  const std::size_t base = mesh.positions.size();
-  if (base + in.mNumVertices > std::numeric_limits<std::uint32_t>::max())
-    throw_input_error(name, "too many vertices for 32-bit indices");
-  for (unsigned v = 0; v < in.mNumVertices; ++v) {
-    const aiVector3D p = transform * in.mVertices[v];
-    mesh.positions.push_back({static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
-  }
-  for (unsigned f = 0; f < in.mNumFaces; ++f) {
-    const aiFace& face = in.mFaces[f];
-    if (face.mNumIndices != 3) continue;  // points and lines: no surface
-    Triangle t{};
-    for (int k = 0; k < 3; ++k) {
-      if (face.mIndices[k] >= in.mNumVertices)
-        throw_input_error(name, fmt::format("mesh {}: face {} vertex index {} out of range ({} vertices)", index, f,
-                                            face.mIndices[k], in.mNumVertices));
-      t[k] = static_cast<std::uint32_t>(base + face.mIndices[k]);
-    }
-    mesh.triangles.push_back(t);
-  }
-}
-
-// Depth-first over the node tree; a mesh instanced by several nodes is added once per node.
-void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, TriMesh& mesh,
-                 std::string_view name, int depth) {
-  if (depth > 1000) throw_input_error(name, "scene graph is too deep");
-  const aiMatrix4x4 transform = parent * node.mTransformation;
-  for (unsigned m = 0; m < node.mNumMeshes; ++m) append_mesh(scene, node.mMeshes[m], transform, mesh, name);
-  for (unsigned c = 0; c < node.mNumChildren; ++c)
-    if (node.mChildren[c]) append_node(scene, *node.mChildren[c], transform, mesh, name, depth + 1);
-}
-
-std::string first_line(std::string s) {
-  if (auto eol = s.find_first_of("\r\n"); eol != std::string::npos) s.resize(eol);
-  return s.empty() ? std::string("unknown assimp error") : s;
-}
-
-}  // namespace
-
-TriMesh parse_with_assimp_in_process(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
-  Assimp::Importer importer;
-  // Triangulate only: no welding, no degenerate removal, no validation that
-  // silently drops data; clean_mesh does the cleaning, with counts.
-  const std::string hint(extension);
-  const aiScene* scene = nullptr;
-  try {
-    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_Triangulate, hint.c_str());
-  } catch (const std::exception& e) {
-    throw_input_error(name, fmt::format("assimp failed: {}", first_line(e.what())));
-  }
-  if (!scene) throw_input_error(name, fmt::format("cannot read as .{}: {}", extension, first_line(importer.GetErrorString())));
-  TriMesh mesh;
-  if (scene->mRootNode) {
-    append_node(*scene, *scene->mRootNode, aiMatrix4x4(), mesh, name, 0);
-  } else {
-    // A scene without nodes: every mesh once, untransformed.
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) append_mesh(*scene, m, aiMatrix4x4(), mesh, name);
-  }
-  return mesh;
-}
-
-
-namespace {
-
-bool write_all(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    ssize_t n = ::write(fd, p, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-template <class T>
-bool take(std::span<const char>& in, T* out, std::size_t count) {
-  const std::size_t bytes = sizeof(T) * count;
-  if (in.size() < bytes) return false;
-  std::memcpy(out, in.data(), bytes);
-  in = in.subspan(bytes);
-  return true;
-}
-
-}  // namespace
-
-// assimp's importers are only as robust as assimp: fuzzing found garbage that
-// makes some of them abort or corrupt memory. They run in a forked child, so
-// that a crash there becomes an InputError here; the child sends the mesh back
-// through a pipe: u8 status, then u64 counts and the arrays, or a message.
-TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name) {
-  int fds[2];
-  if (::pipe(fds) != 0) return parse_with_assimp_in_process(bytes, extension, name);
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    return parse_with_assimp_in_process(bytes, extension, name);
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    bool ok = true;
-    try {
-      const TriMesh mesh = parse_with_assimp_in_process(bytes, extension, name);
-      const std::uint8_t status = 0;
-      const std::uint64_t counts[2] = {mesh.positions.size(), mesh.triangles.size()};
-      ok = write_all(fds[1], &status, 1) && write_all(fds[1], counts, sizeof counts) &&
-           write_all(fds[1], mesh.positions.data(), sizeof(Vec3) * mesh.positions.size()) &&
-           write_all(fds[1], mesh.triangles.data(), sizeof(Triangle) * mesh.triangles.size());
-    } catch (const std::exception& e) {
-      const std::uint8_t status = 1;
-      const std::string message = e.what();
-      const std::uint64_t size = message.size();
-      ok = write_all(fds[1], &status, 1) && write_all(fds[1], &size, sizeof size) &&
-           write_all(fds[1], message.data(), message.size());
-    }
-    ::close(fds[1]);
-    ::_exit(ok ? 0 : 1);
-  }
-  ::close(fds[1]);
-  std::vector<char> reply;
-  char buffer[1 << 16];
-  for (;;) {
-    ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    reply.insert(reply.end(), buffer, buffer + n);
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFSIGNALED(status))
-    throw_input_error(name, fmt::format("the assimp importer for .{} crashed on this file (signal {})", extension,
-                                        WTERMSIG(status)));
-  std::span<const char> in(reply);
-  std::uint8_t kind = 2;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !take(in, &kind, 1) || kind > 1)
-    throw_input_error(name, fmt::format("the assimp importer for .{} failed on this file", extension));
-  if (kind == 1) {
-    std::uint64_t size = 0;
-    if (!take(in, &size, 1) || size != in.size()) throw_input_error(name, "the assimp importer failed");
-    throw InputError(std::string(in.data(), in.size()));
-  }
-  std::uint64_t counts[2] = {0, 0};
-  if (!take(in, counts, 2)) throw_input_error(name, "the assimp importer returned a truncated mesh");
-  TriMesh mesh;
-  if (counts[0] > in.size() / sizeof(Vec3) || counts[1] > in.size() / sizeof(Triangle))
-    throw_input_error(name, "the assimp importer returned a truncated mesh");
-  mesh.positions.resize(counts[0]);
-  mesh.triangles.resize(counts[1]);
-  if (!take(in, mesh.positions.data(), counts[0]) || !take(in, mesh.triangles.data(), counts[1]) || !in.empty())
-    throw_input_error(name, "the assimp importer returned a truncated mesh");
-  return mesh;
-}
-
 }  // namespace detail
 
 // ---------------------------------------------------------------- load
@@ -309,13 +134,14 @@ bool is_mesh_extension_supported(std::string_view extension) {
   if (!extension.empty() && extension[0] == '.') extension.remove_prefix(1);
   const std::string ext = detail::to_lower(extension);
   if (ext.empty()) return false;
-  return is_own_format(ext) || detail::assimp_supports(ext);
+  return is_own_format(ext) || detail::assimp_supports(ext, "mesh input");
 }
 
 TriMesh load_mesh_from_memory(std::span<const std::byte> bytes, std::string_view name) {
   const NameParts parts = split_name(name);
   if (parts.extension.empty()) throw_input_error(name, "no file extension to tell the format");
-  if (!is_mesh_extension_supported(parts.extension))
+  // Only other formats open libassimp; a failure to load it names the file.
+  if (!is_own_format(parts.extension) && !detail::assimp_supports(parts.extension, name))
     throw_input_error(name, fmt::format("unknown mesh file extension '.{}'", parts.extension));
   if (bytes.empty()) throw_input_error(name, "empty file (0 bytes)");
   std::vector<std::byte> inflated;

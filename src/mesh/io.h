@@ -3,7 +3,8 @@
 //
 // Readers: OFF, OBJ, PLY (ASCII, binary little/big endian, `face` and
 // `tristrips` elements) and STL (ASCII, binary) are parsed by our own careful
-// parsers; every other format assimp knows is read through assimp. Any of
+// parsers; every other format assimp knows is read through assimp, whose
+// library is opened on the first such file (never for the four). Any of
 // them may be gzip-compressed (name ending in `.gz`, or detected by the gzip
 // magic bytes). Polygons are triangulated (ear clipping). Nothing is welded or
 // dropped: that is clean_mesh's job (mesh/clean.h).
@@ -24,7 +25,8 @@ namespace topomatch {
 /// Throws InputError ("<path>: <reason>", one line) when the file is missing,
 /// a directory, empty, of unknown extension, corrupt gzip, binary garbage,
 /// truncated, has wrong counts, out-of-range indices, NaN/Inf coordinates,
-/// or no triangles.
+/// or no triangles, and, for formats other than OFF/OBJ/PLY/STL, when
+/// libassimp cannot be loaded (naming it and its Debian package libassimp5).
 TriMesh load_mesh(const std::filesystem::path& path);
 
 /// Same as load_mesh for bytes already in memory; `name` supplies the
@@ -40,7 +42,9 @@ TriMesh load_mesh_from_memory(std::span<const std::byte> bytes, std::string_view
 void save_mesh(const std::filesystem::path& path, const TriMesh& mesh);
 
 /// True if load_mesh accepts this extension (given with or without the dot,
-/// any case, without `.gz`), e.g. "off", ".PLY", "dae".
+/// any case, without `.gz`), e.g. "off", ".PLY", "dae". For extensions other
+/// than the four own formats it asks assimp, loading libassimp; throws
+/// InputError ("mesh input: cannot load libassimp.so.5 ...") when that fails.
 bool is_mesh_extension_supported(std::string_view extension);
 
 }  // namespace topomatch

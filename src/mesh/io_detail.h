@@ -92,9 +92,13 @@ TriMesh parse_off(std::string_view text, std::string_view name);
 TriMesh parse_obj(std::string_view text, std::string_view name);
 TriMesh parse_ply(std::span<const std::byte> bytes, std::string_view name);
 TriMesh parse_stl(std::span<const std::byte> bytes, std::string_view name);
-/// `extension` is lower case without the dot.
+/// Formats other than the four above, through assimp (io_assimp.cpp), which
+/// is opened on the first call of either function: InputError "<context or
+/// name>: cannot load libassimp.so.5 ..." when that fails. `extension` is
+/// lower case without the dot. The importer runs in a forked child, so that
+/// its crashes become InputErrors naming `name`.
 TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name);
-bool assimp_supports(std::string_view extension);
+bool assimp_supports(std::string_view extension, std::string_view context);
 
 /// Decompresses gzip data (several members allowed). Throws InputError on
 /// corrupt or truncated data or output over the size limit.
