@@ -7,10 +7,10 @@
 namespace topomatch {
 
 SurfacePtr surface_from_image(const Image& image) {
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height));
-  cairo_surface_flush(surface.get());
-  unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
+  SurfacePtr surface(cairo().cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height));
+  cairo().cairo_surface_flush(surface.get());
+  unsigned char* data = cairo().cairo_image_surface_get_data(surface.get());
+  const int stride = cairo().cairo_image_surface_get_stride(surface.get());
   for (int y = 0; y < image.height; ++y) {
     auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     for (int x = 0; x < image.width; ++x) {
@@ -20,19 +20,19 @@ SurfacePtr surface_from_image(const Image& image) {
       row[x] = (static_cast<std::uint32_t>(c.a) << 24) | (pm(c.r) << 16) | (pm(c.g) << 8) | pm(c.b);
     }
   }
-  cairo_surface_mark_dirty(surface.get());
+  cairo().cairo_surface_mark_dirty(surface.get());
   return surface;
 }
 
 Image image_from_surface(cairo_surface_t* surface) {
-  cairo_surface_flush(surface);
-  const bool has_alpha = cairo_image_surface_get_format(surface) == CAIRO_FORMAT_ARGB32;
+  cairo().cairo_surface_flush(surface);
+  const bool has_alpha = cairo().cairo_image_surface_get_format(surface) == CAIRO_FORMAT_ARGB32;
   Image image;
-  image.width = cairo_image_surface_get_width(surface);
-  image.height = cairo_image_surface_get_height(surface);
+  image.width = cairo().cairo_image_surface_get_width(surface);
+  image.height = cairo().cairo_image_surface_get_height(surface);
   image.pixels.resize(static_cast<std::size_t>(image.width) * image.height * 4);
-  const unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo().cairo_image_surface_get_data(surface);
+  const int stride = cairo().cairo_image_surface_get_stride(surface);
   for (int y = 0; y < image.height; ++y) {
     const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     for (int x = 0; x < image.width; ++x) {
@@ -50,44 +50,44 @@ Image image_from_surface(cairo_surface_t* surface) {
 Canvas make_canvas(int width, int height, Color background, const char* what) {
   check_image_size(width, height, what);
   Canvas canvas;
-  canvas.surface.reset(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height));
-  if (cairo_surface_status(canvas.surface.get()) != CAIRO_STATUS_SUCCESS) {
+  canvas.surface.reset(cairo().cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height));
+  if (cairo().cairo_surface_status(canvas.surface.get()) != CAIRO_STATUS_SUCCESS) {
     throw InputError(std::string(what) + ": cannot allocate the image");
   }
-  canvas.cr.reset(cairo_create(canvas.surface.get()));
+  canvas.cr.reset(cairo().cairo_create(canvas.surface.get()));
   set_color(canvas.cr.get(), background);
-  cairo_paint(canvas.cr.get());
+  cairo().cairo_paint(canvas.cr.get());
   return canvas;
 }
 
 void paint_image(cairo_t* cr, const Image& image, double x, double y) {
   SurfacePtr s = surface_from_image(image);
-  cairo_save(cr);
-  cairo_set_source_surface(cr, s.get(), x, y);
-  cairo_paint(cr);
-  cairo_restore(cr);
+  cairo().cairo_save(cr);
+  cairo().cairo_set_source_surface(cr, s.get(), x, y);
+  cairo().cairo_paint(cr);
+  cairo().cairo_restore(cr);
 }
 
-void set_color(cairo_t* cr, Color c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+void set_color(cairo_t* cr, Color c) { cairo().cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 
 void set_font(cairo_t* cr, double size, bool bold) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
+  cairo().cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                                 bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo().cairo_set_font_size(cr, size);
 }
 
 double text_width(cairo_t* cr, const std::string& text) {
   cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
+  cairo().cairo_text_extents(cr, text.c_str(), &e);
   return e.x_advance;
 }
 
 void draw_text(cairo_t* cr, const std::string& text, double x, double y, Align align) {
   const double w = text_width(cr, text);
   const double x0 = align == Align::left ? x : align == Align::center ? x - w / 2 : x - w;
-  cairo_move_to(cr, x0, y);
-  cairo_show_text(cr, text.c_str());
-  cairo_new_path(cr);
+  cairo().cairo_move_to(cr, x0, y);
+  cairo().cairo_show_text(cr, text.c_str());
+  cairo().cairo_new_path(cr);
 }
 
 std::vector<std::string> split_lines(const std::string& text) {

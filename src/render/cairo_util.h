@@ -1,22 +1,22 @@
 #pragma once
 // Internal helpers shared by the render layer's .cpp files: RAII for cairo
-// objects, Image <-> cairo surface conversion, text placement.
-
-#include <cairo.h>
+// objects, Image <-> cairo surface conversion, text placement. Every cairo
+// call goes through the table of render/cairo_api.h (loaded on first use).
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "render/cairo_api.h"
 #include "render/image.h"
 
 namespace topomatch {
 
 struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+  void operator()(cairo_surface_t* s) const { cairo().cairo_surface_destroy(s); }
 };
 struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
+  void operator()(cairo_t* c) const { cairo().cairo_destroy(c); }
 };
 using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;

@@ -1,12 +1,12 @@
 #include "render/image.h"
 
-#include <cairo.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
+#include "render/cairo_api.h"
 #include "render/cairo_util.h"
 
 namespace topomatch {
@@ -45,25 +45,26 @@ void write_png(const std::filesystem::path& path, const Image& image) {
     throw InputError(fmt::format("{}: cannot write an empty or malformed image", path.string()));
   }
   SurfacePtr surface = surface_from_image(image);
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path.c_str());
+  const cairo_status_t status = cairo().cairo_surface_write_to_png(surface.get(), path.c_str());
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw InputError(fmt::format("{}: cannot write PNG: {}", path.string(), cairo_status_to_string(status)));
+    throw InputError(fmt::format("{}: cannot write PNG: {}", path.string(), cairo().cairo_status_to_string(status)));
   }
 }
 
 Image read_png(const std::filesystem::path& path) {
-  SurfacePtr surface(cairo_image_surface_create_from_png(path.c_str()));
-  const cairo_status_t status = cairo_surface_status(surface.get());
+  SurfacePtr surface(cairo().cairo_image_surface_create_from_png(path.c_str()));
+  const cairo_status_t status = cairo().cairo_surface_status(surface.get());
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw InputError(fmt::format("{}: cannot read PNG: {}", path.string(), cairo_status_to_string(status)));
+    throw InputError(fmt::format("{}: cannot read PNG: {}", path.string(), cairo().cairo_status_to_string(status)));
   }
-  if (cairo_image_surface_get_format(surface.get()) != CAIRO_FORMAT_ARGB32 &&
-      cairo_image_surface_get_format(surface.get()) != CAIRO_FORMAT_RGB24) {
-    SurfacePtr converted(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, cairo_image_surface_get_width(surface.get()),
-                                                    cairo_image_surface_get_height(surface.get())));
-    ContextPtr cr(cairo_create(converted.get()));
-    cairo_set_source_surface(cr.get(), surface.get(), 0, 0);
-    cairo_paint(cr.get());
+  const cairo_format_t format = cairo().cairo_image_surface_get_format(surface.get());
+  if (format != CAIRO_FORMAT_ARGB32 && format != CAIRO_FORMAT_RGB24) {
+    SurfacePtr converted(cairo().cairo_image_surface_create(CAIRO_FORMAT_ARGB32,
+                                                            cairo().cairo_image_surface_get_width(surface.get()),
+                                                            cairo().cairo_image_surface_get_height(surface.get())));
+    ContextPtr cr(cairo().cairo_create(converted.get()));
+    cairo().cairo_set_source_surface(cr.get(), surface.get(), 0, 0);
+    cairo().cairo_paint(cr.get());
     surface = std::move(converted);
   }
   return image_from_surface(surface.get());

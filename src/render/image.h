@@ -61,12 +61,13 @@ Image make_image(int width, int height, Color fill);
 Rgba to_rgba(Color c);
 
 /// Writes `image` as an 8-bit RGBA PNG (via cairo). Throws InputError naming
-/// the path when the image is empty or the file cannot be written.
+/// the path when the image is empty or the file cannot be written, or naming
+/// libcairo when it cannot be loaded (cairo_api.h).
 void write_png(const std::filesystem::path& path, const Image& image);
 
 /// Reads a PNG written by write_png (or any PNG cairo reads). Throws
-/// InputError naming the path when it is missing or not a PNG. For tests and
-/// for compositing.
+/// InputError naming the path when it is missing or not a PNG, or naming
+/// libcairo when it cannot be loaded. For tests and for compositing.
 Image read_png(const std::filesystem::path& path);
 
 }  // namespace topomatch

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "render/cairo_api.h"
 #include "render/cairo_util.h"
 #include "render/color.h"
 
@@ -128,35 +129,35 @@ Image render_matrix(const std::vector<std::vector<double>>& matrix, const std::v
   }
 
   // Cells, crisp.
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const double grey = matrix_grey(matrix[i][j], options.floor);
       if (grey >= 1.0) continue;
-      cairo_set_source_rgb(cr, grey, grey, grey);
-      cairo_rectangle(cr, L.x + j * L.cell, L.y + i * L.cell, L.cell, L.cell);
-      cairo_fill(cr);
+      cairo().cairo_set_source_rgb(cr, grey, grey, grey);
+      cairo().cairo_rectangle(cr, L.x + j * L.cell, L.y + i * L.cell, L.cell, L.cell);
+      cairo().cairo_fill(cr);
     }
   }
   const double side = static_cast<double>(n) * L.cell;
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
   // Class dividers, then a frame.
   if (!classes.empty()) {
-    cairo_set_line_width(cr, std::clamp(L.cell * 0.2, 1.0, 2.0));
+    cairo().cairo_set_line_width(cr, std::clamp(L.cell * 0.2, 1.0, 2.0));
     set_color(cr, divider_color);
     for (const auto& [b, e] : class_runs(classes)) {
       if (b == 0) continue;
-      cairo_move_to(cr, L.x + b * L.cell, L.y);
-      cairo_line_to(cr, L.x + b * L.cell, L.y + side);
-      cairo_move_to(cr, L.x, L.y + b * L.cell);
-      cairo_line_to(cr, L.x + side, L.y + b * L.cell);
+      cairo().cairo_move_to(cr, L.x + b * L.cell, L.y);
+      cairo().cairo_line_to(cr, L.x + b * L.cell, L.y + side);
+      cairo().cairo_move_to(cr, L.x, L.y + b * L.cell);
+      cairo().cairo_line_to(cr, L.x + side, L.y + b * L.cell);
     }
-    cairo_stroke(cr);
+    cairo().cairo_stroke(cr);
   }
-  cairo_set_line_width(cr, 1.0);
+  cairo().cairo_set_line_width(cr, 1.0);
   set_color(cr, {0.35, 0.35, 0.35});
-  cairo_rectangle(cr, L.x - 0.5, L.y - 0.5, side + 1, side + 1);
-  cairo_stroke(cr);
+  cairo().cairo_rectangle(cr, L.x - 0.5, L.y - 0.5, side + 1, side + 1);
+  cairo().cairo_stroke(cr);
 
   // Labels, at cell-index centres: rows right-aligned on the left, columns
   // rotated above. A label that would overlap the previous one is skipped.
@@ -175,11 +176,11 @@ Image render_matrix(const std::vector<std::vector<double>>& matrix, const std::v
     last_end = c + font * 0.55;
     const std::string s = fit_text(cr, text, g.label_w);
     draw_text(cr, s, L.x - g.pad * 0.5, L.y + c + font * 0.35, Align::right);
-    cairo_save(cr);
-    cairo_translate(cr, L.x + c + font * 0.35, L.y - g.pad * 0.5);
-    cairo_rotate(cr, -std::numbers::pi / 2);
+    cairo().cairo_save(cr);
+    cairo().cairo_translate(cr, L.x + c + font * 0.35, L.y - g.pad * 0.5);
+    cairo().cairo_rotate(cr, -std::numbers::pi / 2);
     draw_text(cr, s, 0, 0, Align::left);
-    cairo_restore(cr);
+    cairo().cairo_restore(cr);
   }
 
   // Legend: a vertical ramp from the floor (white, bottom) to 1 (black, top).
@@ -188,28 +189,28 @@ Image render_matrix(const std::vector<std::vector<double>>& matrix, const std::v
   const double bar_h = std::min(side, 16.0 * font);
   const double bar_y = L.y;
   const int steps = std::max(2, static_cast<int>(bar_h));
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int s = 0; s < steps; ++s) {
     const double v = options.floor + (1.0 - options.floor) * (s + 0.5) / steps;
     const double grey = matrix_grey(v, options.floor);
-    cairo_set_source_rgb(cr, grey, grey, grey);
+    cairo().cairo_set_source_rgb(cr, grey, grey, grey);
     const double y_top = bar_y + bar_h * (steps - s - 1) / steps;
-    cairo_rectangle(cr, bar_x, std::floor(y_top), bar_w, std::ceil(bar_h / steps) + 1);
-    cairo_fill(cr);
+    cairo().cairo_rectangle(cr, bar_x, std::floor(y_top), bar_w, std::ceil(bar_h / steps) + 1);
+    cairo().cairo_fill(cr);
   }
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  cairo_set_line_width(cr, 1.0);
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  cairo().cairo_set_line_width(cr, 1.0);
   set_color(cr, {0.35, 0.35, 0.35});
-  cairo_rectangle(cr, bar_x - 0.5, bar_y - 0.5, bar_w + 1, bar_h + 1);
-  cairo_stroke(cr);
+  cairo().cairo_rectangle(cr, bar_x - 0.5, bar_y - 0.5, bar_w + 1, bar_h + 1);
+  cairo().cairo_stroke(cr);
   set_font(cr, font * 0.9);
   set_color(cr, ink);
   for (int k = 0; k <= 4; ++k) {
     const double v = options.floor + (1.0 - options.floor) * k / 4.0;
     const double y = bar_y + bar_h * (1.0 - k / 4.0);
-    cairo_move_to(cr, bar_x + bar_w, y);
-    cairo_line_to(cr, bar_x + bar_w + font * 0.3, y);
-    cairo_stroke(cr);
+    cairo().cairo_move_to(cr, bar_x + bar_w, y);
+    cairo().cairo_line_to(cr, bar_x + bar_w + font * 0.3, y);
+    cairo().cairo_stroke(cr);
     draw_text(cr, fmt::format("{:.2f}", v), bar_x + bar_w + font * 0.45, y + font * 0.3, Align::left);
   }
   draw_text(cr, "similarity", bar_x, bar_y + bar_h + font * 1.4, Align::left);
@@ -258,30 +259,30 @@ Image render_pr(const std::vector<PrCurve>& curves, const PrOptions& options) {
   cairo_t* cr = canvas.cr.get();
 
   // Grid every 0.1, crisp.
-  cairo_set_line_width(cr, 1.0);
+  cairo().cairo_set_line_width(cr, 1.0);
   set_color(cr, {0.88, 0.88, 0.88});
   for (int k = 1; k < 10; ++k) {
     const auto [gx, gy] = A.to_pixel(k / 10.0, k / 10.0);
-    cairo_move_to(cr, std::round(gx) + 0.5, A.y0);
-    cairo_line_to(cr, std::round(gx) + 0.5, A.y1);
-    cairo_move_to(cr, A.x0, std::round(gy) + 0.5);
-    cairo_line_to(cr, A.x1, std::round(gy) + 0.5);
+    cairo().cairo_move_to(cr, std::round(gx) + 0.5, A.y0);
+    cairo().cairo_line_to(cr, std::round(gx) + 0.5, A.y1);
+    cairo().cairo_move_to(cr, A.x0, std::round(gy) + 0.5);
+    cairo().cairo_line_to(cr, A.x1, std::round(gy) + 0.5);
   }
-  cairo_stroke(cr);
+  cairo().cairo_stroke(cr);
   set_color(cr, {0.2, 0.2, 0.2});
-  cairo_rectangle(cr, A.x0 + 0.5, A.y0 + 0.5, A.x1 - A.x0, A.y1 - A.y0);
-  cairo_stroke(cr);
+  cairo().cairo_rectangle(cr, A.x0 + 0.5, A.y0 + 0.5, A.x1 - A.x0, A.y1 - A.y0);
+  cairo().cairo_stroke(cr);
 
   // Ticks and their labels (every 0.2 when 0.1 would crowd them).
   set_font(cr, font * 0.9);
   const bool dense = (A.x1 - A.x0) / 10 > font * 2.4;
   for (int k = 0; k <= 10; ++k) {
     const auto [tx, ty] = A.to_pixel(k / 10.0, k / 10.0);
-    cairo_move_to(cr, std::round(tx) + 0.5, A.y1);
-    cairo_line_to(cr, std::round(tx) + 0.5, A.y1 + font * 0.35);
-    cairo_move_to(cr, A.x0, std::round(ty) + 0.5);
-    cairo_line_to(cr, A.x0 - font * 0.35, std::round(ty) + 0.5);
-    cairo_stroke(cr);
+    cairo().cairo_move_to(cr, std::round(tx) + 0.5, A.y1);
+    cairo().cairo_line_to(cr, std::round(tx) + 0.5, A.y1 + font * 0.35);
+    cairo().cairo_move_to(cr, A.x0, std::round(ty) + 0.5);
+    cairo().cairo_line_to(cr, A.x0 - font * 0.35, std::round(ty) + 0.5);
+    cairo().cairo_stroke(cr);
     if (dense || k % 2 == 0) {
       const std::string s = fmt::format("{:.1f}", k / 10.0);
       draw_text(cr, s, tx, A.y1 + font * 1.3, Align::center);
@@ -290,43 +291,43 @@ Image render_pr(const std::vector<PrCurve>& curves, const PrOptions& options) {
   }
   set_font(cr, font);
   draw_text(cr, "Recall", (A.x0 + A.x1) / 2, A.y1 + font * 2.7, Align::center);
-  cairo_save(cr);
-  cairo_translate(cr, font * 1.2, (A.y0 + A.y1) / 2);
-  cairo_rotate(cr, -std::numbers::pi / 2);
+  cairo().cairo_save(cr);
+  cairo().cairo_translate(cr, font * 1.2, (A.y0 + A.y1) / 2);
+  cairo().cairo_rotate(cr, -std::numbers::pi / 2);
   draw_text(cr, "Precision", 0, 0, Align::center);
-  cairo_restore(cr);
+  cairo().cairo_restore(cr);
   if (!options.title.empty()) {
     set_font(cr, font * 1.2, true);
     draw_text(cr, fit_text(cr, options.title, options.width - 2 * font), (A.x0 + A.x1) / 2, font * 1.8, Align::center);
   }
 
   // Curves, clipped to the plot area.
-  cairo_save(cr);
-  cairo_rectangle(cr, A.x0 - options.line_width, A.y0 - options.line_width, A.x1 - A.x0 + 2 * options.line_width,
-                  A.y1 - A.y0 + 2 * options.line_width);
-  cairo_clip(cr);
-  cairo_set_line_width(cr, options.line_width);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo().cairo_save(cr);
+  cairo().cairo_rectangle(cr, A.x0 - options.line_width, A.y0 - options.line_width,
+                          A.x1 - A.x0 + 2 * options.line_width, A.y1 - A.y0 + 2 * options.line_width);
+  cairo().cairo_clip(cr);
+  cairo().cairo_set_line_width(cr, options.line_width);
+  cairo().cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo().cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (std::size_t k = 0; k < curves.size(); ++k) {
     set_color(cr, pr_curve_color(k));
     const auto& pts = curves[k].points;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const auto [x, y] = A.to_pixel(pts[i].first, pts[i].second);
-      if (i == 0) cairo_move_to(cr, x, y);
-      else cairo_line_to(cr, x, y);
+      if (i == 0) cairo().cairo_move_to(cr, x, y);
+      else cairo().cairo_line_to(cr, x, y);
     }
-    if (pts.size() == 1) cairo_rel_line_to(cr, 0, 0);  // a dot (round cap)
-    cairo_stroke(cr);
+    if (pts.size() == 1) cairo().cairo_rel_line_to(cr, 0, 0);  // a dot (round cap)
+    cairo().cairo_stroke(cr);
     if (pts.size() <= 24) {
       for (const auto& [r, p] : pts) {
         const auto [x, y] = A.to_pixel(r, p);
-        cairo_arc(cr, x, y, options.line_width * 1.6, 0, 2 * std::numbers::pi);
-        cairo_fill(cr);
+        cairo().cairo_arc(cr, x, y, options.line_width * 1.6, 0, 2 * std::numbers::pi);
+        cairo().cairo_fill(cr);
       }
     }
   }
-  cairo_restore(cr);
+  cairo().cairo_restore(cr);
 
   // Legend in the lower left of the plot, where PR curves seldom go.
   set_font(cr, font * 0.9);
@@ -337,20 +338,20 @@ Image render_pr(const std::vector<PrCurve>& curves, const PrOptions& options) {
   const double legend_h = row * curves.size() + font * 0.6;
   const double lx = A.x0 + font * 0.8;
   const double ly = std::max(A.y0 + font * 0.5, A.y1 - font * 0.8 - legend_h);
-  cairo_rectangle(cr, lx, ly, legend_w, legend_h);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
-  cairo_fill_preserve(cr);
+  cairo().cairo_rectangle(cr, lx, ly, legend_w, legend_h);
+  cairo().cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+  cairo().cairo_fill_preserve(cr);
   set_color(cr, {0.6, 0.6, 0.6});
-  cairo_set_line_width(cr, 1.0);
-  cairo_stroke(cr);
+  cairo().cairo_set_line_width(cr, 1.0);
+  cairo().cairo_stroke(cr);
   for (std::size_t k = 0; k < curves.size(); ++k) {
     const double y = ly + font * 0.3 + row * (k + 0.5);
     if (y > A.y1) break;
     set_color(cr, pr_curve_color(k));
-    cairo_set_line_width(cr, options.line_width);
-    cairo_move_to(cr, lx + font * 0.5, y);
-    cairo_line_to(cr, lx + font * 2.2, y);
-    cairo_stroke(cr);
+    cairo().cairo_set_line_width(cr, options.line_width);
+    cairo().cairo_move_to(cr, lx + font * 0.5, y);
+    cairo().cairo_line_to(cr, lx + font * 2.2, y);
+    cairo().cairo_stroke(cr);
     set_color(cr, ink);
     draw_text(cr, fit_text(cr, curves[k].label, legend_w - font * 3.2), lx + font * 2.6, y + font * 0.32, Align::left);
   }

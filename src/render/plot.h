@@ -1,6 +1,8 @@
 #pragma once
 // Charts drawn with cairo: the similarity matrix (paper Figure 15) and
-// precision-recall curves. See docs/rendering.md.
+// precision-recall curves. cairo is loaded on the first picture; every
+// function here also throws InputError naming libcairo if it cannot be loaded.
+// See docs/rendering.md.
 
 #include <string>
 #include <utility>

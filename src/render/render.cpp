@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "common/error.h"
+#include "render/cairo_api.h"
 #include "render/cairo_util.h"
 #include "render/raster.h"
 
@@ -74,7 +75,7 @@ Vec3 normalized(const Vec3& v) {
 Canvas canvas_from(const Image& image) {
   Canvas canvas;
   canvas.surface = surface_from_image(image);
-  canvas.cr.reset(cairo_create(canvas.surface.get()));
+  canvas.cr.reset(cairo().cairo_create(canvas.surface.get()));
   return canvas;
 }
 
@@ -329,28 +330,28 @@ Image render_graph(const TriMesh& mesh, const GraphView& graph, const RenderOpti
   }
   Canvas canvas = canvas_from(rasterize(mesh, paint, cam, options));
   cairo_t* cr = canvas.cr.get();
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo().cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   // R-edges: a white halo under a dark line keeps them visible on any tint.
   const double edge_width = std::max(1.5, options.line_width * 1.25);
   for (int pass = 0; pass < 2; ++pass) {
-    cairo_set_line_width(cr, pass == 0 ? edge_width + 2.0 : edge_width);
+    cairo().cairo_set_line_width(cr, pass == 0 ? edge_width + 2.0 : edge_width);
     set_color(cr, pass == 0 ? Color{1, 1, 1} : Color{0.08, 0.08, 0.08});
     for (const auto& [a, b] : graph.edges) {
       const auto pa = cam.project(graph.node_positions[a]);
       const auto pb = cam.project(graph.node_positions[b]);
-      cairo_move_to(cr, pa[0], pa[1]);
-      cairo_line_to(cr, pb[0], pb[1]);
-      cairo_stroke(cr);
+      cairo().cairo_move_to(cr, pa[0], pa[1]);
+      cairo().cairo_line_to(cr, pb[0], pb[1]);
+      cairo().cairo_stroke(cr);
     }
   }
-  cairo_set_line_width(cr, std::max(1.0, options.node_radius * 0.3));
+  cairo().cairo_set_line_width(cr, std::max(1.0, options.node_radius * 0.3));
   for (std::size_t i = 0; i < n; ++i) {
     const auto p = cam.project(graph.node_positions[i]);
-    cairo_arc(cr, p[0], p[1], options.node_radius, 0, 2 * std::numbers::pi);
+    cairo().cairo_arc(cr, p[0], p[1], options.node_radius, 0, 2 * std::numbers::pi);
     set_color(cr, palette_color(colors[i]));
-    cairo_fill_preserve(cr);
+    cairo().cairo_fill_preserve(cr);
     set_color(cr, {0.05, 0.05, 0.05});
-    cairo_stroke(cr);
+    cairo().cairo_stroke(cr);
   }
   return image_from_surface(canvas.surface.get());
 }
@@ -452,10 +453,10 @@ Image render_sheet(const SheetEntry& query, const std::vector<SheetEntry>& resul
   view.height = thumb;
   auto draw_entry = [&](const SheetEntry& entry, int x, int y) {
     paint_image(cr, render_plain(entry.mesh, view), x, y);
-    cairo_rectangle(cr, x + 0.5, y + 0.5, thumb - 1.0, thumb - 1.0);
-    cairo_set_line_width(cr, 1.0);
+    cairo().cairo_rectangle(cr, x + 0.5, y + 0.5, thumb - 1.0, thumb - 1.0);
+    cairo().cairo_set_line_width(cr, 1.0);
     set_color(cr, {0.82, 0.82, 0.82});
-    cairo_stroke(cr);
+    cairo().cairo_stroke(cr);
     if (options.caption_lines > 0) draw_caption(cr, entry.caption, x + thumb / 2.0, y + thumb, thumb, font);
   };
 
@@ -472,11 +473,11 @@ Image render_sheet(const SheetEntry& query, const std::vector<SheetEntry>& resul
   const int top = title_h + header_h;
   draw_entry(query, pad, top);
   // A rule between the key and the results.
-  cairo_set_line_width(cr, 1.0);
+  cairo().cairo_set_line_width(cr, 1.0);
   set_color(cr, {0.7, 0.7, 0.7});
-  cairo_move_to(cr, pad + thumb + 1.5 * pad + 0.5, top);
-  cairo_line_to(cr, pad + thumb + 1.5 * pad + 0.5, height - pad);
-  cairo_stroke(cr);
+  cairo().cairo_move_to(cr, pad + thumb + 1.5 * pad + 0.5, top);
+  cairo().cairo_line_to(cr, pad + thumb + 1.5 * pad + 0.5, height - pad);
+  cairo().cairo_stroke(cr);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const int col = static_cast<int>(i) % cols, row = static_cast<int>(i) / cols;
     draw_entry(results[i], grid_x + col * cell_w, top + row * cell_h);

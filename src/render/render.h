@@ -3,8 +3,10 @@
 // MRG level drawn over its mesh (Figures 2, 8), part correspondences (Figure
 // 12) and search result sheets (Figure 14). Meshes are rasterized off screen
 // with OSMesa (legacy OpenGL, no display needed); overlays and text are drawn
-// with cairo. Every function takes plain inputs and is deterministic: the same
-// input gives the same pixels. See docs/rendering.md.
+// with cairo. Both libraries are loaded on the first picture; every function
+// here also throws InputError naming the library if it cannot be loaded. Every
+// function takes plain inputs and is deterministic: the same input gives the
+// same pixels. See docs/rendering.md.
 
 #include <array>
 #include <cstdint>

@@ -1,30 +1,15 @@
 #include <gtest/gtest.h>
 
-#include <link.h>
-
 #include <string>
 
 #include "common/error.h"
+#include "loaded_libraries.h"
 #include "render/osmesa.h"
 
 namespace topomatch {
 namespace {
 
-// Whether a shared object whose path contains `part` is mapped into this process.
-bool is_loaded(const std::string& part) {
-  struct Query {
-    const std::string* part;
-    bool found = false;
-  } query{&part};
-  dl_iterate_phdr(
-      [](dl_phdr_info* info, std::size_t, void* data) {
-        auto* q = static_cast<Query*>(data);
-        if (info->dlpi_name && std::string(info->dlpi_name).find(*q->part) != std::string::npos) q->found = true;
-        return 0;
-      },
-      &query);
-  return query.found;
-}
+using testing::is_loaded;
 
 TEST(RenderOsMesa, LoadsOnFirstUseAndResolvesEveryEntryPoint) {
   // The test binary does not link libOSMesa: it is mapped only once asked for.
@@ -53,7 +38,8 @@ TEST(RenderOsMesa, MissingLibraryIsAnInputErrorNamingIt) {
 }
 
 TEST(RenderOsMesa, LibraryWithoutTheEntryPointsIsAnInputErrorNamingTheSymbol) {
-  // zlib is loaded anyway (mesh layer) and has no OSMesa symbols.
+  // zlib is installed wherever topomatch builds (the mesh layer reads .gz) and
+  // has no OSMesa symbols.
   try {
     load_osmesa("libz.so.1");
     FAIL() << "expected InputError";
