@@ -27,3 +27,13 @@ void resolve_symbol(Function*& slot, void* handle, const char* symbol, const std
 }
 
 }  // namespace topomatch
+
+/// A struct of function pointers over an X-macro list of C entry points,
+/// `struct Api { LIST(TOPOMATCH_ENTRY_POINT) };`, has one member per entry
+/// point named and typed as in the C headers.
+#define TOPOMATCH_ENTRY_POINT(name) decltype(&::name) name = nullptr;
+
+/// `LIST(TOPOMATCH_RESOLVE_ENTRY_POINT)` sets every member of such a struct,
+/// from locals `api` (the struct), `handle` (from open_library), `library`,
+/// `context` and `hint` (the arguments of library_symbol).
+#define TOPOMATCH_RESOLVE_ENTRY_POINT(name) ::topomatch::resolve_symbol(api.name, handle, #name, library, context, hint);

@@ -28,11 +28,9 @@ AssimpApi load_assimp(const std::string& library, const std::string& context) {
   // Never closed: scenes and the last error string live in the library.
   void* handle = open_library(
       library, context, "; formats other than OFF, OBJ, PLY and STL are read with assimp (Debian package libassimp5)");
+  const std::string hint = ", so it is not a usable assimp (Debian package libassimp5)";
   AssimpApi api;
-#define TOPOMATCH_ASSIMP_RESOLVE(name) \
-  resolve_symbol(api.name, handle, #name, library, context, ", so it is not a usable assimp (Debian package libassimp5)");
-  TOPOMATCH_ASSIMP_FUNCTIONS(TOPOMATCH_ASSIMP_RESOLVE)
-#undef TOPOMATCH_ASSIMP_RESOLVE
+  TOPOMATCH_ASSIMP_FUNCTIONS(TOPOMATCH_RESOLVE_ENTRY_POINT)
   return api;
 }
 

@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "common/dynamic_library.h"
+
 namespace topomatch {
 
 #define TOPOMATCH_ASSIMP_FUNCTIONS(X)                                                                        \
@@ -21,9 +23,7 @@ namespace topomatch {
 /// types and the header-only aiScene/aiMatrix4x4 code; nothing links against
 /// libassimp).
 struct AssimpApi {
-#define TOPOMATCH_ASSIMP_MEMBER(name) decltype(&::name) name = nullptr;
-  TOPOMATCH_ASSIMP_FUNCTIONS(TOPOMATCH_ASSIMP_MEMBER)
-#undef TOPOMATCH_ASSIMP_MEMBER
+  TOPOMATCH_ASSIMP_FUNCTIONS(TOPOMATCH_ENTRY_POINT)
 };
 
 /// libassimp as the dynamic loader names it: the soname of the imported CMake

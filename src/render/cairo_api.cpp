@@ -6,12 +6,10 @@ namespace topomatch {
 
 CairoApi load_cairo(const std::string& library) {
   // Never closed: cairo and fontconfig keep process-wide caches.
-  void* handle = open_library(library, "render", "; pictures need cairo (Debian package libcairo2)");
+  const std::string context = "render", hint = ", so it is not a usable cairo";
+  void* handle = open_library(library, context, "; pictures need cairo (Debian package libcairo2)");
   CairoApi api;
-#define TOPOMATCH_CAIRO_RESOLVE(name) \
-  resolve_symbol(api.name, handle, #name, library, "render", ", so it is not a usable cairo");
-  TOPOMATCH_CAIRO_FUNCTIONS(TOPOMATCH_CAIRO_RESOLVE)
-#undef TOPOMATCH_CAIRO_RESOLVE
+  TOPOMATCH_CAIRO_FUNCTIONS(TOPOMATCH_RESOLVE_ENTRY_POINT)
   return api;
 }
 

@@ -10,6 +10,8 @@
 
 #include <string>
 
+#include "common/dynamic_library.h"
+
 namespace topomatch {
 
 #define TOPOMATCH_CAIRO_FUNCTIONS(X)                                                                         \
@@ -58,9 +60,7 @@ namespace topomatch {
 /// One pointer per entry point, named as in the C API (the headers supply the
 /// types; nothing links against libcairo).
 struct CairoApi {
-#define TOPOMATCH_CAIRO_MEMBER(name) decltype(&::name) name = nullptr;
-  TOPOMATCH_CAIRO_FUNCTIONS(TOPOMATCH_CAIRO_MEMBER)
-#undef TOPOMATCH_CAIRO_MEMBER
+  TOPOMATCH_CAIRO_FUNCTIONS(TOPOMATCH_ENTRY_POINT)
 };
 
 /// cairo as the dynamic loader names it (Debian package libcairo2).

@@ -6,11 +6,10 @@ namespace topomatch {
 
 OsMesaApi load_osmesa(const std::string& library) {
   // Never closed: Mesa keeps process-wide state.
-  void* handle = open_library(library, "render", "; pictures need Mesa's off-screen renderer (Debian package libosmesa6)");
+  const std::string context = "render", hint = ", so it is not a usable OSMesa";
+  void* handle = open_library(library, context, "; pictures need Mesa's off-screen renderer (Debian package libosmesa6)");
   OsMesaApi api;
-#define TOPOMATCH_OSMESA_RESOLVE(name) resolve_symbol(api.name, handle, #name, library, "render", ", so it is not a usable OSMesa");
-  TOPOMATCH_OSMESA_FUNCTIONS(TOPOMATCH_OSMESA_RESOLVE)
-#undef TOPOMATCH_OSMESA_RESOLVE
+  TOPOMATCH_OSMESA_FUNCTIONS(TOPOMATCH_RESOLVE_ENTRY_POINT)
   return api;
 }
 

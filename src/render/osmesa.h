@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "common/dynamic_library.h"
+
 namespace topomatch {
 
 #define TOPOMATCH_OSMESA_FUNCTIONS(X)                                                                        \
@@ -42,9 +44,7 @@ namespace topomatch {
 /// One pointer per entry point, named as in the C API (the headers supply the
 /// types; nothing links against libOSMesa).
 struct OsMesaApi {
-#define TOPOMATCH_OSMESA_MEMBER(name) decltype(&::name) name = nullptr;
-  TOPOMATCH_OSMESA_FUNCTIONS(TOPOMATCH_OSMESA_MEMBER)
-#undef TOPOMATCH_OSMESA_MEMBER
+  TOPOMATCH_OSMESA_FUNCTIONS(TOPOMATCH_ENTRY_POINT)
 };
 
 /// Mesa's off-screen library as the dynamic loader names it (Debian package
