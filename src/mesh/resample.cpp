@@ -40,13 +40,29 @@ struct EdgeTable {
 EdgeTable build_edges(const TriMesh& m) {
   EdgeTable t;
   const std::size_t nt = m.triangles.size();
-  std::vector<std::pair<EdgeKey, std::uint32_t>> pairs;  // (key, 3 * tri + k)
-  pairs.reserve(3 * nt);
-  for (std::size_t i = 0; i < nt; ++i)
-    for (int k = 0; k < 3; ++k)
-      pairs.emplace_back(edge_key(m.triangles[i][k], m.triangles[i][(k + 1) % 3]), static_cast<std::uint32_t>(3 * i + k));
-  std::sort(pairs.begin(), pairs.end());
+  const std::size_t n = m.vertex_count();
+  // (key, 3 * tri + k) in ascending order: a counting sort by the lower
+  // vertex, then each vertex's few entries sorted. The pairs are distinct, so
+  // this is exactly the order of one sort of them all, at O(T) cost.
+  std::vector<std::uint32_t> bucket(n + 1, 0);
+  for (const Triangle& tri : m.triangles)
+    for (int k = 0; k < 3; ++k) ++bucket[std::min(tri[k], tri[(k + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
+  std::vector<std::pair<EdgeKey, std::uint32_t>> pairs(3 * nt);
+  {
+    std::vector<std::uint32_t> fill(bucket.begin(), bucket.end() - 1);
+    for (std::size_t i = 0; i < nt; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
+        pairs[fill[std::min(a, b)]++] = {edge_key(a, b), static_cast<std::uint32_t>(3 * i + k)};
+      }
+  }
+  for (std::size_t v = 0; v < n; ++v) std::sort(pairs.begin() + bucket[v], pairs.begin() + bucket[v + 1]);
   t.tri_edges.resize(nt);
+  t.keys.reserve(pairs.size() / 2 + 1);
+  t.length.reserve(pairs.size() / 2 + 1);
+  t.first.reserve(pairs.size() / 2 + 2);
+  t.tris.reserve(pairs.size());
   t.first.push_back(0);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (i == 0 || pairs[i].first != pairs[i - 1].first) {
@@ -96,25 +112,21 @@ ResampleResult resample(const TriMesh& mesh, const ResampleOptions& options) {
   }
   TriMesh& m = result.mesh;
 
-  // Most meshes need no split at all: then the longest edge is all the
-  // answer needs, and the edge table (a sort of 3 T entries) is skipped.
-  {
+  // The longest edge decides whether a pass is needed; most meshes need none,
+  // and the last pass is known without the edge table (a sort of 3 T entries).
+  // (distance is symmetric bit for bit, so this equals the table's maximum.)
+  auto longest_edge = [&m] {
     double longest = 0;
     for (const Triangle& tri : m.triangles)
       for (int k = 0; k < 3; ++k)
         longest = std::max(longest, distance(m.positions[tri[k]], m.positions[tri[(k + 1) % 3]]));
-    if (longest <= p) {
-      result.longest_edge = longest;
-      result.added_vertices = 0;
-      return result;
-    }
-  }
+    return longest;
+  };
   for (;;) {
-    EdgeTable t = build_edges(m);
-    double longest = 0;
-    for (double len : t.length) longest = std::max(longest, len);
+    const double longest = longest_edge();
     result.longest_edge = longest;
     if (longest <= p) break;
+    EdgeTable t = build_edges(m);
     const double q = std::max(p, longest / 2);
 
     // Mark the longest edge of every long triangle, then close: a triangle with
