@@ -8,6 +8,8 @@
 #include <queue>
 #include <utility>
 
+#include "common/huge_pages.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -126,10 +128,16 @@ void Dijkstra::add_source(std::uint32_t source, std::uint32_t owner) {
 template <class Label>
 void Dijkstra::seed(std::uint32_t source, bool track) {
   if constexpr (sizeof(Label) == 4) {
-    if (dist32_.empty()) dist32_.assign(queued_.size(), kUnreached32);
+    if (dist32_.empty()) {
+      reserve_huge(dist32_, queued_.size());
+      dist32_.assign(queued_.size(), kUnreached32);
+    }
     dist32_[source] = 0;
   } else {
-    if (dist_.empty()) dist_.assign(queued_.size(), kUnreached);
+    if (dist_.empty()) {
+      reserve_huge(dist_, queued_.size());
+      dist_.assign(queued_.size(), kUnreached);
+    }
     dist_[source] = 0;
   }
   narrow_ = sizeof(Label) == 4;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "common/huge_pages.h"
 
 namespace topomatch {
 namespace {
@@ -114,6 +115,8 @@ GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const Weighted
     ++g.offsets[(e.key & 0xffffffffu) + 1];
   }
   for (std::size_t v = 0; v < n; ++v) g.offsets[v + 1] += g.offsets[v];
+  reserve_huge(g.targets, 2 * edges.size());
+  reserve_huge(g.lengths, 2 * edges.size());
   g.targets.resize(2 * edges.size());
   g.lengths.resize(2 * edges.size());
   std::vector<std::uint32_t> fill(g.offsets.begin(), g.offsets.end() - 1);
@@ -197,6 +200,9 @@ GeodesicGraph permute_graph(const GeodesicGraph& graph, std::span<const std::uin
   GeodesicGraph g;
   g.unit = graph.unit;
   g.median_length = graph.median_length;
+  reserve_huge(g.offsets, n + 1);
+  reserve_huge(g.targets, graph.targets.size());
+  reserve_huge(g.lengths, graph.lengths.size());
   g.offsets.resize(n + 1);
   g.targets.resize(graph.targets.size());
   g.lengths.resize(graph.lengths.size());
