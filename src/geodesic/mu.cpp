@@ -24,11 +24,13 @@ namespace {
 constexpr std::size_t kBasesPerChunk = 8;
 
 // SweepDistances for graphs up to this many vertices (64 bytes of labels
-// each: 4 MB, within the caches), with a budget of this much work per vertex
-// of the range (about the break-even with 16 Dijkstra searches, measured:
-// docs/geodesic.md, "Sweeps").
+// each: 4 MB, within the caches); larger ones use OrderedSweepDistances. The
+// budget is this much work per vertex of the range (about the break-even
+// with 16 Dijkstra searches, measured: docs/geodesic.md, "Sweeps" and
+// "Ordered sweeps").
 constexpr std::size_t kMaxSweepVertices = std::size_t{1} << 16;
 constexpr std::uint32_t kSweepBudget = 20;
+constexpr std::uint32_t kOrderedSweepBudget = 8;
 
 // One chunk's partial sums: dense values over the components its bases lie
 // in (each component is one contiguous range of the locality-ordered graph),
@@ -132,13 +134,18 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   std::vector<ChunkSums> slots(group * kChunksPerBatch);
   tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
   tbb::enumerable_thread_specific<SweepDistances> sweeps([&ordered] { return SweepDistances(ordered); });
+  const bool small = n <= kMaxSweepVertices;
+  const bool ordered_sweeps_pay = !small && OrderedSweepDistances::fast_on_this_cpu();
   const std::size_t batch_bases = SweepDistances::kLanes;
-  // Sweeps on small graphs only (their labels stay in the caches), and only
-  // while they are cheaper: after a batch exceeds the budget, the batches
-  // not yet started use Dijkstra. Which batches sweep can depend on timing,
-  // but not the result: both give the exact distances, summed in the same
-  // order.
-  std::atomic<bool> use_sweeps = n <= kMaxSweepVertices;
+  // Sweeps only while they are cheaper: after a batch exceeds the budget, the
+  // batches not yet started use Dijkstra. Which batches sweep can depend on
+  // timing, but not the result: both give the exact distances, summed in
+  // the same order.
+  std::atomic<bool> use_sweeps = true;
+  // On large graphs a failing batch costs several Dijkstra searches: the
+  // runs in flight on other threads give up as soon as one fails.
+  tbb::enumerable_thread_specific<OrderedSweepDistances> ordered_sweeps(
+      [&] { return OrderedSweepDistances(ordered, &use_sweeps); });
 
   // Bases [first, last) of `active` into the chunk buffers of their batch.
   auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots) {
@@ -166,20 +173,42 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
         lo = std::min(lo, begin[comp]);
         hi = std::max(hi, begin[comp + 1]);
       }
-      SweepDistances& lanes = sweeps.local();
-      if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kSweepBudget} * (hi - lo))) {
-        for (std::size_t k = first; k < last; ++k) {  // base order within each chunk
-          ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
-          const double a = result.base_areas[active[k]];
-          const std::uint32_t comp = ordered_component[sources[k - first]];
-          const auto lane = static_cast<unsigned>(k - first);
-          touch(s, comp);
-          for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v)
-            s.sum[v] += static_cast<double>(lanes.distance(v, lane)) * a;
+      const std::uint32_t comp0 = ordered_component[sources[0]];
+      if (small) {
+        SweepDistances& lanes = sweeps.local();
+        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kSweepBudget} * (hi - lo))) {
+          for (std::size_t k = first; k < last; ++k) {  // base order within each chunk
+            ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
+            const double a = result.base_areas[active[k]];
+            const std::uint32_t comp = ordered_component[sources[k - first]];
+            const auto lane = static_cast<unsigned>(k - first);
+            touch(s, comp);
+            for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v)
+              s.sum[v] += static_cast<double>(lanes.distance(v, lane)) * a;
+          }
+          return;
         }
-        return;
+        use_sweeps.store(false, std::memory_order_relaxed);
+      } else if (ordered_sweeps_pay && lo == begin[comp0] && hi == begin[comp0 + 1]) {
+        // Ordered sweeps need the batch in one component (with many
+        // components, the few batches that straddle two get Dijkstra).
+        OrderedSweepDistances& lanes = ordered_sweeps.local();
+        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kOrderedSweepBudget} * (hi - lo))) {
+          for (std::size_t k = first; k < last; k += kBasesPerChunk)
+            touch(batch_slots[(k - first) / kBasesPerChunk], comp0);
+          // Vertex by vertex (the labels are in another order), each sum
+          // still adding its bases in base order.
+          for (std::uint32_t v = lo; v < hi; ++v) {
+            if (v + 16 < hi) lanes.prefetch(v + 16);
+            for (std::size_t k = first; k < last; ++k)
+              batch_slots[(k - first) / kBasesPerChunk].sum[v] +=
+                  static_cast<double>(lanes.distance(v, static_cast<unsigned>(k - first))) *
+                  result.base_areas[active[k]];
+          }
+          return;
+        }
+        use_sweeps.store(false, std::memory_order_relaxed);
       }
-      use_sweeps.store(false, std::memory_order_relaxed);
     }
     Dijkstra& search = searches.local();
     for (std::size_t k = first; k < last; ++k) {

@@ -1,9 +1,16 @@
 #include "geodesic/sweep.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cstring>
 #include <iterator>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "common/huge_pages.h"
 
 namespace topomatch {
 namespace {
@@ -13,8 +20,30 @@ namespace {
 // load or store), so no pointer to them changes type.
 using Lanes = std::uint32_t __attribute__((vector_size(SweepDistances::kLanes * sizeof(std::uint32_t))));
 
+using Words = std::uint64_t __attribute__((vector_size(sizeof(Lanes))));
+static_assert(sizeof(Lanes) == 64, "the OR fold below assumes 8 words");
+
+std::uint32_t longest_length(const GeodesicGraph& graph) {
+  return graph.lengths.empty() ? 0 : *std::max_element(graph.lengths.begin(), graph.lengths.end());
+}
+
+// Whether a run was told to give up (checked between passes).
+inline bool abandoned(const std::atomic<bool>* keep_going) {
+  return keep_going != nullptr && !keep_going->load(std::memory_order_relaxed);
+}
+
 // (By reference: a vector return value would get a different ABI per clone.)
 [[gnu::always_inline]] inline void load(Lanes& x, const void* row) { std::memcpy(&x, row, sizeof x); }
+
+// Whether any lane is non-zero: an OR fold in three shuffles (a loop over
+// the lanes compiles to 16 scalar extracts).
+[[gnu::always_inline]] inline bool any_lane(const Lanes& x) {
+  Words w = reinterpret_cast<const Words&>(x);
+  w |= __builtin_shufflevector(w, w, 4, 5, 6, 7, 0, 1, 2, 3);
+  w |= __builtin_shufflevector(w, w, 2, 3, 0, 1, 4, 5, 6, 7);
+  w |= __builtin_shufflevector(w, w, 1, 0, 2, 3, 4, 5, 6, 7);
+  return w[0] != 0;
+}
 
 // Recomputes the stale vertices of [begin, end), passes alternating in
 // direction, until a pass changes nothing. Returns the work (SweepDistances::
@@ -22,7 +51,8 @@ using Lanes = std::uint32_t __attribute__((vector_size(SweepDistances::kLanes * 
 // the same integer operations, so the same labels, on every CPU.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep(
     const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* stale, std::uint32_t begin, std::uint32_t end, std::uint64_t budget) {
+    std::uint8_t* stale, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
+    const std::atomic<bool>* keep_going) {
   auto* const labels = static_cast<unsigned char*>(label_rows);
   constexpr std::size_t kRow = sizeof(Lanes);
   std::uint64_t work = 0;
@@ -44,11 +74,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep
         through += lengths[e];
         best = best < through ? best : through;
       }
-      // Any lane lower: OR of the lane differences, folded to one word.
-      const Lanes lowered = current - best;
-      std::uint64_t any = 0;
-      for (unsigned k = 0; k < SweepDistances::kLanes; ++k) any |= lowered[k];
-      if (any == 0) return;
+      if (!any_lane(current - best)) return;
       std::memcpy(labels + v * kRow, &best, kRow);
       ++changed;
       for (std::uint32_t e = first; e < last; ++e) stale[targets[e]] = 1;
@@ -59,16 +85,137 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep
       for (std::uint32_t v = end; v-- > begin;) visit(v);
     work += scan_work;
     if (changed == 0 || work > budget) return work;
+    if (abandoned(keep_going)) return budget + 1;
     forward = !forward;
   }
+}
+
+// The same distances by pushing: a vertex whose labels dropped since it last
+// pushed (dirty) sends them, plus each arc's length, to the arc's target (the
+// lane-wise minimum is stored), and a target that drops in any lane becomes
+// dirty. Ends when no dirty vertex is left: a target made dirty behind the
+// scan needs another pass, one ahead of it is pushed in this pass.
+// Branch-free: whether a lane drops is data-dependent and unpredictable.
+__attribute__((target_clones("avx2", "default"))) std::uint64_t push_sweep_generic(
+    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
+    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
+    const std::atomic<bool>* keep_going) {
+  auto* const labels = static_cast<unsigned char*>(label_rows);
+  constexpr std::size_t kRow = sizeof(Lanes);
+  std::uint64_t work = 0;
+  const std::uint64_t scan_work = (end - begin) / 16 + 1;
+  bool forward = true;
+  for (;;) {
+    bool again = false;
+    auto visit = [&](std::uint32_t v) {
+      if (!dirty[v]) return;
+      dirty[v] = 0;
+      ++work;
+      Lanes from;
+      load(from, labels + std::size_t{v} * kRow);
+      for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
+        const std::uint32_t w = targets[e];
+        unsigned char* const row = labels + std::size_t{w} * kRow;
+        Lanes to;
+        load(to, row);
+        const Lanes through = from + lengths[e];
+        const Lanes lower = through < to;
+        to = lower ? through : to;
+        std::memcpy(row, &to, kRow);
+        const bool dropped = any_lane(lower);
+        dirty[w] |= dropped;
+        again |= dropped & (forward ? w < v : w > v);
+      }
+    };
+    if (forward)
+      for (std::uint32_t v = begin; v < end; ++v) visit(v);
+    else
+      for (std::uint32_t v = end; v-- > begin;) visit(v);
+    work += scan_work;
+    if (!again || work > budget) return work;
+    if (abandoned(keep_going)) return budget + 1;
+    forward = !forward;
+  }
+}
+
+#if defined(__x86_64__)
+// push_sweep_generic with AVX-512 intrinsics: the comparison lands in a mask
+// register, so "any lane dropped" is one test instead of a fold (~25 % less
+// time on the 1M torus). The same integer operations, so the same labels.
+__attribute__((target("avx512f"))) std::uint64_t push_sweep_avx512(
+    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
+    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
+    const std::atomic<bool>* keep_going) {
+  auto* const labels = static_cast<unsigned char*>(label_rows);
+  constexpr std::size_t kRow = sizeof(Lanes);
+  std::uint64_t work = 0;
+  const std::uint64_t scan_work = (end - begin) / 16 + 1;
+  bool forward = true;
+  for (;;) {
+    bool again = false;
+    auto visit = [&](std::uint32_t v) __attribute__((target("avx512f"))) {
+      if (!dirty[v]) return;
+      dirty[v] = 0;
+      ++work;
+      const __m512i from = _mm512_load_si512(labels + std::size_t{v} * kRow);
+      for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
+        const std::uint32_t w = targets[e];
+        unsigned char* const row = labels + std::size_t{w} * kRow;
+        const __m512i to = _mm512_load_si512(row);
+        const __m512i through = _mm512_add_epi32(from, _mm512_set1_epi32(static_cast<int>(lengths[e])));
+        const __mmask16 lower = _mm512_cmplt_epu32_mask(through, to);
+        _mm512_mask_store_epi32(row, lower, through);  // only the lanes that drop
+        const bool dropped = lower != 0;
+        dirty[w] |= dropped;
+        again |= dropped & (forward ? w < v : w > v);
+      }
+    };
+    if (forward)
+      for (std::uint32_t v = begin; v < end; ++v) visit(v);
+    else
+      for (std::uint32_t v = end; v-- > begin;) visit(v);
+    work += scan_work;
+    if (!again || work > budget) return work;
+    if (abandoned(keep_going)) return budget + 1;
+    forward = !forward;
+  }
+}
+#endif
+
+using SweepKernel = std::uint64_t (*)(const std::uint32_t*, const std::uint32_t*, const std::uint32_t*, void*,
+                                      std::uint8_t*, std::uint32_t, std::uint32_t, std::uint64_t,
+                                      const std::atomic<bool>*);
+
+bool have_avx512() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx512f");
+#else
+  return false;
+#endif
+}
+
+SweepKernel push_sweep() {
+#if defined(__x86_64__)
+  if (have_avx512()) return push_sweep_avx512;
+#endif
+  return push_sweep_generic;
 }
 
 }  // namespace
 
 SweepDistances::SweepDistances(const GeodesicGraph& graph)
-    : graph_(graph), rows_(graph.vertex_count()), stale_(graph.vertex_count(), 0) {
-  for (std::uint32_t len : graph.lengths) longest_ = std::max(longest_, len);
-  usable_ = longest_ < (std::uint32_t{1} << 31);
+    : SweepDistances(graph, longest_length(graph), Relaxation::pull, nullptr) {}
+
+SweepDistances::SweepDistances(const GeodesicGraph& graph, std::uint32_t longest, Relaxation relaxation,
+                               const std::atomic<bool>* keep_going)
+    : graph_(graph),
+      relaxation_(relaxation),
+      keep_going_(keep_going),
+      usable_(longest < (std::uint32_t{1} << 31)),
+      longest_(longest),
+      stale_(graph.vertex_count(), 0) {
+  reserve_huge(rows_, graph.vertex_count());
+  rows_.resize(graph.vertex_count());
 }
 
 bool SweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end,
@@ -86,10 +233,13 @@ bool SweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t b
     const std::uint32_t s = sources[k];
     assert(s >= begin && s < end);
     rows_[s].label[k] = 0;
-    for (std::uint32_t e = offsets[s]; e < offsets[s + 1]; ++e) stale_[targets[e]] = 1;
+    if (relaxation_ == Relaxation::push)
+      stale_[s] = 1;  // due to push
+    else
+      for (std::uint32_t e = offsets[s]; e < offsets[s + 1]; ++e) stale_[targets[e]] = 1;  // due to pull
   }
-  work_ =
-      sweep(offsets, targets, graph_.lengths.data(), rows_.data(), stale_.data(), begin, end, max_work);
+  const SweepKernel kernel = relaxation_ == Relaxation::push ? push_sweep() : sweep;
+  work_ = kernel(offsets, targets, graph_.lengths.data(), rows_.data(), stale_.data(), begin, end, max_work, keep_going_);
   if (work_ > max_work) return false;
   // A distance of 2^31 - 1 or more would read as unreached (labels are capped
   // there): if the largest label plus the longest edge stays below, none is.
@@ -98,6 +248,96 @@ bool SweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t b
     for (std::uint32_t label : rows_[v].label)
       if (label != kSweepUnreached) largest = std::max(largest, label);
   return std::uint64_t{largest} + longest_ < kSweepUnreached;
+}
+
+namespace {
+
+// A graph with the vertex count and unit of `graph` and room for all its arcs.
+GeodesicGraph renaming_space(const GeodesicGraph& graph) {
+  GeodesicGraph g;
+  g.unit = graph.unit;
+  g.median_length = graph.median_length;
+  reserve_huge(g.targets, graph.targets.size());
+  reserve_huge(g.lengths, graph.lengths.size());
+  g.offsets.resize(graph.offsets.size());
+  g.targets.resize(graph.targets.size());
+  g.lengths.resize(graph.lengths.size());
+  return g;
+}
+
+}  // namespace
+
+bool OrderedSweepDistances::fast_on_this_cpu() { return have_avx512(); }
+
+OrderedSweepDistances::OrderedSweepDistances(const GeodesicGraph& graph, const std::atomic<bool>* keep_going)
+    : graph_(graph),
+      search_(graph),
+      renamed_(renaming_space(graph)),
+      lanes_(renamed_, longest_length(graph), SweepDistances::Relaxation::push, keep_going) {
+  reserve_huge(name_, graph.vertex_count());
+  reserve_huge(order_, graph.vertex_count());
+  name_.resize(graph.vertex_count());
+  order_.resize(graph.vertex_count());
+}
+
+bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end,
+                                std::uint64_t max_work) {
+  assert(!sources.empty() && begin < end && end <= graph_.vertex_count());
+  const std::uint32_t size = end - begin;
+  // Order [begin, end) by (distance from sources[0], index): any order gives
+  // the same distances, this one few passes (even a small inversion makes
+  // everything reached through it drop again in a later pass). A counting
+  // sort in buckets 1/16 of the search's, each then sorted; where that would
+  // make more than a few buckets per vertex (edge lengths far apart), one
+  // comparison sort.
+  search_.run(sources[0]);
+  const int shift = std::max(0, search_.bucket_shift() - 4);
+  std::vector<std::uint64_t> distance(size);
+  std::uint64_t last_bucket = 0;
+  for (std::uint32_t i = 0; i < size; ++i) {
+    distance[i] = search_.distance(begin + i);
+    assert(distance[i] != kUnreached);  // [begin, end) is sources[0]'s component
+    last_bucket = std::max(last_bucket, distance[i] >> shift);
+  }
+  std::uint32_t* const order = order_.data() + begin;
+  auto closer = [&](std::uint32_t a, std::uint32_t b) {
+    return distance[a - begin] < distance[b - begin] || (distance[a - begin] == distance[b - begin] && a < b);
+  };
+  if (last_bucket <= 4 * std::uint64_t{size}) {
+    std::vector<std::uint32_t> start(last_bucket + 2, 0);
+    for (std::uint32_t i = 0; i < size; ++i) ++start[(distance[i] >> shift) + 1];
+    for (std::uint64_t k = 0; k <= last_bucket; ++k) start[k + 1] += start[k];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < size; ++i) order[fill[distance[i] >> shift]++] = begin + i;
+    for (std::uint64_t k = 0; k <= last_bucket; ++k) std::sort(order + start[k], order + start[k + 1], closer);
+  } else {
+    for (std::uint32_t i = 0; i < size; ++i) order[i] = begin + i;
+    std::sort(order, order + size, closer);
+  }
+  for (std::uint32_t i = 0; i < size; ++i) name_[order[i]] = begin + i;
+  // The component's arcs, renamed, in the new order.
+  std::uint32_t* const offsets = renamed_.offsets.data();
+  std::uint32_t* const targets = renamed_.targets.data();
+  std::uint32_t* const lengths = renamed_.lengths.data();
+  offsets[begin] = 0;
+  std::uint32_t out = 0;
+  constexpr std::uint32_t kAhead = 8;  // the source arcs are scattered: fetch them early
+  for (std::uint32_t i = 0; i < size; ++i) {
+    const std::uint32_t u = order[i];
+    if (i + kAhead < size) {
+      const std::uint32_t ahead = graph_.offsets[order[i + kAhead]];
+      __builtin_prefetch(graph_.targets.data() + ahead);
+      __builtin_prefetch(graph_.lengths.data() + ahead);
+    }
+    for (std::uint32_t e = graph_.offsets[u]; e < graph_.offsets[u + 1]; ++e) {
+      targets[out] = name_[graph_.targets[e]];
+      lengths[out++] = graph_.lengths[e];
+    }
+    offsets[begin + i + 1] = out;
+  }
+  std::uint32_t renamed_sources[SweepDistances::kLanes];
+  for (std::size_t k = 0; k < sources.size(); ++k) renamed_sources[k] = name_[sources[k]];
+  return lanes_.run({renamed_sources, sources.size()}, begin, end, max_work);
 }
 
 }  // namespace topomatch

@@ -3,10 +3,12 @@
 // of mu (paper section 4.1) on small graphs, where 16-wide vector minima
 // beat one Dijkstra per source (docs/geodesic.md, "Sweeps").
 
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"
 
 namespace topomatch {
@@ -28,14 +30,28 @@ class SweepDistances {
 public:
   static constexpr unsigned kLanes = 16;
 
+  /// How a pass updates labels. pull: a vertex one of whose neighbours
+  /// changed recomputes its labels from all its neighbours (fewer writes;
+  /// faster on small graphs in locality order). push: a vertex whose labels
+  /// dropped sends them to its neighbours, which become due only if one of
+  /// their lanes drops (far less work when the vertex order follows the
+  /// distances: OrderedSweepDistances). The same distances either way.
+  enum class Relaxation { pull, push };
+
   explicit SweepDistances(const GeodesicGraph& graph);
+  /// For a graph whose arcs may change between runs (OrderedSweepDistances):
+  /// `longest` bounds every arc length it will ever hold. If `keep_going` is
+  /// not null, a run gives up (returns false) at the end of a pass once it
+  /// reads false: another thread found sweeps not worth it.
+  SweepDistances(const GeodesicGraph& graph, std::uint32_t longest, Relaxation relaxation,
+                 const std::atomic<bool>* keep_going);
 
   /// Distances from up to kLanes sources (lanes beyond sources.size() stay
   /// unreached), over the vertex range [begin, end), which must hold every
   /// vertex of every source's connected component (one dense range per
   /// component after locality_order; other vertices are neither read nor
-  /// written). Work counts one per vertex recomputation and one per 16
-  /// vertices a pass scans. Returns false, and the labels are unusable, if
+  /// written). Work counts one per vertex recomputation (pull) or push, and
+  /// one per 16 vertices a pass scans. Returns false, and the labels are unusable, if
   /// the work would exceed `max_work`, a distance could reach 2^31 - 1 units,
   /// or an arc is 2^31 units or longer; the caller then falls back to Dijkstra.
   /// Preconditions: 1 <= sources.size() <= kLanes, every source in [begin, end).
@@ -46,6 +62,9 @@ public:
   /// kSweepUnreached if v is not in that source's component.
   std::uint32_t distance(std::uint32_t v, unsigned lane) const { return rows_[v].label[lane]; }
 
+  /// Asks for v's labels to be fetched into the caches.
+  void prefetch(std::uint32_t v) const { __builtin_prefetch(&rows_[v]); }
+
   /// Work of the last run (up to where it stopped; for measurement).
   std::uint64_t work() const { return work_; }
 
@@ -53,14 +72,62 @@ public:
 
 private:
   const GeodesicGraph& graph_;
+  Relaxation relaxation_ = Relaxation::pull;
+  const std::atomic<bool>* keep_going_ = nullptr;
   bool usable_ = false;      // every length < 2^31, so label + length never wraps
   std::uint32_t longest_ = 0;
   struct alignas(64) Row {
     std::uint32_t label[kLanes];
   };
   std::vector<Row> rows_;  // one cache line of labels per vertex
-  std::vector<std::uint8_t> stale_;    // 1: a neighbour changed since v was last computed
+  std::vector<std::uint8_t> stale_;    // 1: v is due (pull: a neighbour changed; push: its labels dropped)
   std::uint64_t work_ = 0;
+};
+
+/// SweepDistances for graphs beyond the caches. Each run first renames the
+/// vertices of [begin, end) in the order of their distance from sources[0]
+/// (one Dijkstra search, then a counting sort by bucket), and sweeps a copy
+/// of that part of the graph in the new order: passes then follow the
+/// shortest paths from sources near sources[0], and read labels and arcs
+/// close to each other in memory (docs/geodesic.md, "Ordered sweeps").
+///
+/// Memory: about 95 bytes per vertex (labels, names, the search) and 8 per
+/// arc of the graph (the renamed copy). Not thread-safe; one instance per
+/// thread. The graph must outlive it.
+class OrderedSweepDistances {
+public:
+  /// `keep_going`: as for SweepDistances (may be null).
+  explicit OrderedSweepDistances(const GeodesicGraph& graph, const std::atomic<bool>* keep_going = nullptr);
+  // lanes_ refers to renamed_: not copyable or movable.
+  OrderedSweepDistances(const OrderedSweepDistances&) = delete;
+  OrderedSweepDistances& operator=(const OrderedSweepDistances&) = delete;
+
+  /// Whether the CPU has AVX-512, where the push kernel beats Dijkstra
+  /// (~2x on the 1M torus); with AVX2 alone it was measured ~3x slower than
+  /// with AVX-512, slower than Dijkstra, so mu does not use it there.
+  static bool fast_on_this_cpu();
+
+  /// As SweepDistances::run, with one more precondition: [begin, end) is
+  /// exactly the connected component of every source.
+  bool run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end, std::uint64_t max_work);
+
+  /// As SweepDistances::distance, for v in [begin, end) of the last run.
+  std::uint32_t distance(std::uint32_t v, unsigned lane) const { return lanes_.distance(name_[v], lane); }
+
+  /// Asks for v's labels to be fetched into the caches (they lie in another
+  /// order than the vertices): for callers reading all of [begin, end).
+  void prefetch(std::uint32_t v) const { lanes_.prefetch(name_[v]); }
+
+  /// Work of the last run's sweep (SweepDistances::work).
+  std::uint64_t work() const { return lanes_.work(); }
+
+private:
+  const GeodesicGraph& graph_;
+  Dijkstra search_;
+  std::vector<std::uint32_t> name_;   // vertex -> its name in renamed_, within [begin, end)
+  std::vector<std::uint32_t> order_;  // the vertices of [begin, end) by distance, then
+  GeodesicGraph renamed_;             // [begin, end) renamed; offsets valid over that range only
+  SweepDistances lanes_;              // over renamed_
 };
 
 }  // namespace topomatch

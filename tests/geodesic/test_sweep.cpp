@@ -1,6 +1,7 @@
-// SweepDistances (16 sources at once) gives exactly the distances of the
-// binary-heap Dijkstra, gives up beyond its budget or near 32-bit overflow,
-// and compute_mu sums the same bits whichever search it used.
+// SweepDistances (16 sources at once, pulling or pushing labels) and
+// OrderedSweepDistances give exactly the distances of the binary-heap
+// Dijkstra, give up beyond their budget or near 32-bit overflow, and
+// compute_mu sums the same bits whichever search it used.
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,74 @@ TEST(Sweep, EqualsHeapDijkstraInEveryLane) {
   }
 }
 
+// Every lane of `distance(v, k)` over [begin, end) equals heap_dijkstra from sources[k].
+template <class Lanes>
+void expect_exact(const GeodesicGraph& g, const Lanes& lanes, const std::vector<std::uint32_t>& sources,
+                  std::uint32_t begin, std::uint32_t end) {
+  for (unsigned k = 0; k < sources.size(); ++k) {
+    const std::vector<std::uint64_t> reference = heap_dijkstra(g, sources[k]);
+    for (std::uint32_t v = begin; v < end; ++v) {
+      const std::uint64_t expected = reference[v] == kUnreached ? SweepDistances::kSweepUnreached : reference[v];
+      ASSERT_EQ(lanes.distance(v, k), expected) << "source " << sources[k] << " vertex " << v;
+    }
+  }
+}
+
+TEST(Sweep, PushingEqualsHeapDijkstraInEveryLane) {
+  const GeodesicGraph g = three_components();
+  const auto n = static_cast<std::uint32_t>(g.vertex_count());
+  const std::uint32_t longest = *std::max_element(g.lengths.begin(), g.lengths.end());
+  SweepDistances push(g, longest, SweepDistances::Relaxation::push, nullptr);
+  SweepDistances pull(g);
+  const std::vector<std::uint32_t> sources{0, 5, 17, 100, 300, 641, 642, 700, 800, 810, 811, 900, 901, 902, 903, n - 1};
+  ASSERT_TRUE(push.run(sources, 0, n, std::uint64_t{1000} * n));
+  expect_exact(g, push, sources, 0, n);
+  // Pushing only marks the neighbours that dropped: less work than pulling.
+  ASSERT_TRUE(pull.run(sources, 0, n, std::uint64_t{1000} * n));
+  EXPECT_LT(push.work(), pull.work());
+}
+
+// Component c of a locality-ordered graph is one range of vertices.
+std::pair<std::uint32_t, std::uint32_t> component_range(const GeodesicGraph& g, std::uint32_t c) {
+  const Components comps = connected_components(g);
+  std::uint32_t begin = 0;
+  while (comps.vertex_component[begin] != c) ++begin;
+  std::uint32_t end = begin;
+  while (end < g.vertex_count() && comps.vertex_component[end] == c) ++end;
+  return {begin, end};
+}
+
+TEST(OrderedSweep, EqualsHeapDijkstraOnEachComponent) {
+  const GeodesicGraph g = three_components();
+  OrderedSweepDistances sweep(g);
+  // One object, run on each component in turn (the renamed copy is rebuilt).
+  for (std::uint32_t c : {1u, 0u, 2u, 0u}) {
+    const auto [begin, end] = component_range(g, c);
+    const std::uint32_t size = end - begin;
+    const std::vector<std::uint32_t> sources{begin + size / 2, begin, end - 1, begin + size / 3, begin + size / 3};
+    ASSERT_TRUE(sweep.run(sources, begin, end, std::uint64_t{1000} * size)) << "component " << c;
+    EXPECT_GT(sweep.work(), 0u);
+    expect_exact(g, sweep, sources, begin, end);
+  }
+}
+
+TEST(OrderedSweep, DistanceOrderUndoesTheZigzagAndTheBudgetStillHolds) {
+  const std::uint32_t n = 2000;
+  const GeodesicGraph g = zigzag(n);
+  const std::vector<std::uint32_t> sources{1, 100, 1500};
+  SweepDistances plain(g);
+  EXPECT_FALSE(plain.run(sources, 0, n, 20 * n));
+  // In the order of distance from vertex 1 the path runs straight: a few
+  // pushes per vertex instead of hundreds of passes.
+  OrderedSweepDistances ordered(g);
+  ASSERT_TRUE(ordered.run(sources, 0, n, 20 * n));
+  EXPECT_LT(ordered.work(), 10u * n);
+  expect_exact(g, ordered, sources, 0, n);
+  EXPECT_FALSE(ordered.run(sources, 0, n, n / 2));
+  ASSERT_TRUE(ordered.run(sources, 0, n, 20 * n));
+  expect_exact(g, ordered, sources, 0, n);
+}
+
 TEST(Sweep, RangeOfOneComponentIsEnough) {
   const GeodesicGraph g = three_components();
   const Components comps = connected_components(g);
@@ -165,6 +234,16 @@ void expect_reference_mu(const GeodesicGraph& g, double radius) {
 TEST(Sweep, MuOfSweptBatchesIsTheDocumentedSum) {
   const GeodesicGraph g = three_components();
   expect_reference_mu(g, 2.5 * g.median_length);
+}
+
+TEST(Sweep, MuOfALargeGraphIsTheDocumentedSum) {
+  // Beyond 65,536 vertices mu uses OrderedSweepDistances (where the CPU has
+  // AVX-512) for batches within one component, Dijkstra for the rest.
+  const TriMesh m = geotest::joined(make_torus(1.0, 0.3, 300, 230), make_icosphere(2));
+  const GeodesicGraph g0 = build_geodesic_graph(m, {});
+  const GeodesicGraph g = permute_graph(g0, locality_order(g0));
+  ASSERT_GT(g.vertex_count(), std::size_t{1} << 16);
+  expect_reference_mu(g, 60.0 * g.median_length);
 }
 
 TEST(Sweep, MuFallingBackToDijkstraIsTheDocumentedSum) {
