@@ -1,6 +1,8 @@
 #include "geodesic/graph.h"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cassert>
@@ -91,13 +93,13 @@ GeodesicGraph build_geodesic_graph(const TriMesh& mesh, std::span<const Weighted
   const auto by_key_then_length = [](const KeyedEdge& x, const KeyedEdge& y) {
     return x.key != y.key ? x.key < y.key : x.length < y.length;
   };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v < range.end(); ++v)
+      std::sort(edges.begin() + bucket_start[v], edges.begin() + bucket_start[v + 1], by_key_then_length);
+  });
   std::size_t kept = 0;  // keep the first (shortest) of each key, compacting in place
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto first = edges.begin() + bucket_start[v], last = edges.begin() + bucket_start[v + 1];
-    std::sort(first, last, by_key_then_length);
-    for (auto it = first; it != last; ++it)
-      if (it == first || it->key != (it - 1)->key) edges[kept++] = *it;
-  }
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (i == 0 || edges[i].key != edges[i - 1].key) edges[kept++] = edges[i];
   edges.resize(kept);
   if (edges.size() > (std::size_t{1} << 31))
     throw InputError(fmt::format("mesh: {} edges exceed the supported 2^31", edges.size()));
@@ -207,20 +209,27 @@ GeodesicGraph permute_graph(const GeodesicGraph& graph, std::span<const std::uin
   g.targets.resize(graph.targets.size());
   g.lengths.resize(graph.lengths.size());
   g.offsets[0] = 0;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> arcs;  // (new target, length) of one vertex
   for (std::size_t w = 0; w < n; ++w) {
     const std::uint32_t u = old_id[w];
-    const std::uint32_t begin = graph.offsets[u], end = graph.offsets[u + 1];
-    arcs.clear();
-    for (std::uint32_t e = begin; e < end; ++e) arcs.emplace_back(new_id[graph.targets[e]], graph.lengths[e]);
-    std::sort(arcs.begin(), arcs.end());
-    std::uint32_t out = g.offsets[w];
-    for (const auto& [t, len] : arcs) {
-      g.targets[out] = t;
-      g.lengths[out++] = len;
-    }
-    g.offsets[w + 1] = out;
+    g.offsets[w + 1] = g.offsets[w] + (graph.offsets[u + 1] - graph.offsets[u]);
   }
+  // Each vertex's list lands in its own place: vertices in parallel, the
+  // same graph whatever the threads.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> arcs;  // (new target, length) of one vertex
+    for (std::size_t w = range.begin(); w < range.end(); ++w) {
+      const std::uint32_t u = old_id[w];
+      arcs.clear();
+      for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e)
+        arcs.emplace_back(new_id[graph.targets[e]], graph.lengths[e]);
+      std::sort(arcs.begin(), arcs.end());
+      std::uint32_t out = g.offsets[w];
+      for (const auto& [t, len] : arcs) {
+        g.targets[out] = t;
+        g.lengths[out++] = len;
+      }
+    }
+  });
   return g;
 }
 

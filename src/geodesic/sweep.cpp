@@ -154,6 +154,15 @@ __attribute__((target("avx512f"))) std::uint64_t push_sweep_avx512(
   for (;;) {
     bool again = false;
     auto visit = [&](std::uint32_t v) __attribute__((target("avx512f"))) {
+      {
+        // The rows a vertex 4 ahead will push to, fetched now: their loads
+        // stalled the loop (measured ~1.8x faster on the 1M torus; no gain
+        // for the pull kernel on small graphs, whose rows sit in L2).
+        const std::uint32_t ahead = forward ? v + 4 : v - 4;
+        if (ahead >= begin && ahead < end && dirty[ahead])
+          for (std::uint32_t e = offsets[ahead]; e < offsets[ahead + 1]; ++e)
+            __builtin_prefetch(labels + std::size_t{targets[e]} * kRow, 1);
+      }
       if (!dirty[v]) return;
       dirty[v] = 0;
       ++work;
@@ -276,8 +285,10 @@ OrderedSweepDistances::OrderedSweepDistances(const GeodesicGraph& graph, const s
       lanes_(renamed_, longest_length(graph), SweepDistances::Relaxation::push, keep_going) {
   reserve_huge(name_, graph.vertex_count());
   reserve_huge(order_, graph.vertex_count());
+  reserve_huge(distance_, graph.vertex_count());
   name_.resize(graph.vertex_count());
   order_.resize(graph.vertex_count());
+  distance_.resize(graph.vertex_count());
 }
 
 bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end,
@@ -292,7 +303,7 @@ bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uin
   // comparison sort.
   search_.run(sources[0]);
   const int shift = std::max(0, search_.bucket_shift() - 4);
-  std::vector<std::uint64_t> distance(size);
+  std::uint64_t* const distance = distance_.data();  // of begin + i, at i
   std::uint64_t last_bucket = 0;
   for (std::uint32_t i = 0; i < size; ++i) {
     distance[i] = search_.distance(begin + i);
@@ -321,11 +332,14 @@ bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uin
   std::uint32_t* const lengths = renamed_.lengths.data();
   offsets[begin] = 0;
   std::uint32_t out = 0;
-  constexpr std::uint32_t kAhead = 8;  // the source arcs are scattered: fetch them early
+  // The source arcs are scattered: their offsets are fetched kFar vertices
+  // ahead, the arcs themselves kNear ahead (as in Dijkstra's drain).
+  constexpr std::uint32_t kNear = 8, kFar = 24;
   for (std::uint32_t i = 0; i < size; ++i) {
     const std::uint32_t u = order[i];
-    if (i + kAhead < size) {
-      const std::uint32_t ahead = graph_.offsets[order[i + kAhead]];
+    if (i + kFar < size) __builtin_prefetch(graph_.offsets.data() + order[i + kFar]);
+    if (i + kNear < size) {
+      const std::uint32_t ahead = graph_.offsets[order[i + kNear]];
       __builtin_prefetch(graph_.targets.data() + ahead);
       __builtin_prefetch(graph_.lengths.data() + ahead);
     }

@@ -91,7 +91,7 @@ private:
 /// shortest paths from sources near sources[0], and read labels and arcs
 /// close to each other in memory (docs/geodesic.md, "Ordered sweeps").
 ///
-/// Memory: about 95 bytes per vertex (labels, names, the search) and 8 per
+/// Memory: about 100 bytes per vertex (labels, names, the search) and 8 per
 /// arc of the graph (the renamed copy). Not thread-safe; one instance per
 /// thread. The graph must outlive it.
 class OrderedSweepDistances {
@@ -125,7 +125,8 @@ private:
   const GeodesicGraph& graph_;
   Dijkstra search_;
   std::vector<std::uint32_t> name_;   // vertex -> its name in renamed_, within [begin, end)
-  std::vector<std::uint32_t> order_;  // the vertices of [begin, end) by distance, then
+  std::vector<std::uint32_t> order_;  // the vertices of [begin, end) by distance
+  std::vector<std::uint64_t> distance_;  // from sources[0], of begin + i at i
   GeodesicGraph renamed_;             // [begin, end) renamed; offsets valid over that range only
   SweepDistances lanes_;              // over renamed_
 };
