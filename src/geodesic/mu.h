@@ -34,8 +34,9 @@ struct MuResult {
 /// bases from a radius-limited search (select_bases), then the graph
 /// distances from every base of positive area over mesh edges plus
 /// `extra_edges` (the short-cut edges of mesh/shortcut.h, or none): on graphs
-/// of up to 65,536 vertices 16 bases at a time by SweepDistances, falling
-/// back to one Dijkstra per base where that is cheaper; the distances are
+/// of up to 65,536 vertices 16 bases at a time by SweepDistances, on larger
+/// ones (CPUs with AVX-512) by OrderedSweepDistances, falling back to one
+/// Dijkstra per base where that is cheaper; the distances are
 /// exact either way, so the result does not depend on which was used. Each connected
 /// component (connected_components) is treated as its own surface: its own
 /// r, mu summed over the bases in it, mu_n with its own min and max; a component whose max mu is 0 (one vertex,
@@ -46,7 +47,8 @@ struct MuResult {
 /// copy of the graph (locality_order, permute_graph; docs/performance.md);
 /// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
 /// bytes per vertex for p threads (+8 p after a 64-bit label fallback; +65 p
-/// with sweeps), and the result.
+/// with sweeps; +~100 p bytes per vertex and +8 p per arc with ordered
+/// sweeps), and the result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or
 /// coordinate is invalid, an extra edge is invalid (build_geodesic_graph) or
 /// base_radius_factor is not finite and > 0.
