@@ -45,92 +45,29 @@ inline bool abandoned(const std::atomic<bool>* keep_going) {
   return w[0] != 0;
 }
 
-// Recomputes the stale vertices of [begin, end), passes alternating in
-// direction, until a pass changes nothing. Returns the work (SweepDistances::
-// run), or more than `budget` if it stopped early. One clone per instruction set:
-// the same integer operations, so the same labels, on every CPU.
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep(
-    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* stale, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
-    const std::atomic<bool>* keep_going) {
-  auto* const labels = static_cast<unsigned char*>(label_rows);
-  constexpr std::size_t kRow = sizeof(Lanes);
-  std::uint64_t work = 0;
-  const std::uint64_t scan_work = (end - begin) / 16 + 1;
-  bool forward = true;
-  for (;;) {
-    std::uint64_t changed = 0;
-    auto visit = [&](std::uint32_t v) {
-      if (!stale[v]) return;
-      stale[v] = 0;
-      ++work;
-      Lanes current;
-      load(current, labels + v * kRow);
-      Lanes best = current;
-      const std::uint32_t first = offsets[v], last = offsets[v + 1];
-      for (std::uint32_t e = first; e < last; ++e) {
-        Lanes through;
-        load(through, labels + std::size_t{targets[e]} * kRow);
-        through += lengths[e];
-        best = best < through ? best : through;
-      }
-      if (!any_lane(current - best)) return;
-      std::memcpy(labels + v * kRow, &best, kRow);
-      ++changed;
-      for (std::uint32_t e = first; e < last; ++e) stale[targets[e]] = 1;
-    };
-    if (forward)
-      for (std::uint32_t v = begin; v < end; ++v) visit(v);
-    else
-      for (std::uint32_t v = end; v-- > begin;) visit(v);
-    work += scan_work;
-    if (changed == 0 || work > budget) return work;
-    if (abandoned(keep_going)) return budget + 1;
-    forward = !forward;
-  }
-}
-
-// The same distances by pushing: a vertex whose labels dropped since it last
-// pushed (dirty) sends them, plus each arc's length, to the arc's target (the
-// lane-wise minimum is stored), and a target that drops in any lane becomes
-// dirty. Ends when no dirty vertex is left: a target made dirty behind the
-// scan needs another pass, one ahead of it is pushed in this pass.
-// Branch-free: whether a lane drops is data-dependent and unpredictable.
-__attribute__((target_clones("avx2", "default"))) std::uint64_t push_sweep_generic(
-    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
-    const std::atomic<bool>* keep_going) {
-  auto* const labels = static_cast<unsigned char*>(label_rows);
-  constexpr std::size_t kRow = sizeof(Lanes);
+// Passes over [begin, end), alternating in direction, over the due vertices:
+// visit(v, forward) (with due[v] already cleared) returns whether another
+// pass is needed. Returns the work (SweepDistances::run), or more than
+// `budget` if it stopped early.
+template <class Visit>
+[[gnu::always_inline]] inline std::uint64_t passes(std::uint8_t* due, std::uint32_t begin, std::uint32_t end,
+                                                   std::uint64_t budget, const std::atomic<bool>* keep_going,
+                                                   Visit&& visit) {
   std::uint64_t work = 0;
   const std::uint64_t scan_work = (end - begin) / 16 + 1;
   bool forward = true;
   for (;;) {
     bool again = false;
-    auto visit = [&](std::uint32_t v) {
-      if (!dirty[v]) return;
-      dirty[v] = 0;
+    auto step = [&](std::uint32_t v) {
+      if (!due[v]) return;
+      due[v] = 0;
       ++work;
-      Lanes from;
-      load(from, labels + std::size_t{v} * kRow);
-      for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
-        const std::uint32_t w = targets[e];
-        unsigned char* const row = labels + std::size_t{w} * kRow;
-        Lanes to;
-        load(to, row);
-        const Lanes through = from + lengths[e];
-        const Lanes lower = through < to;
-        to = lower ? through : to;
-        std::memcpy(row, &to, kRow);
-        const bool dropped = any_lane(lower);
-        dirty[w] |= dropped;
-        again |= dropped & (forward ? w < v : w > v);
-      }
+      again |= visit(v, forward);
     };
     if (forward)
-      for (std::uint32_t v = begin; v < end; ++v) visit(v);
+      for (std::uint32_t v = begin; v < end; ++v) step(v);
     else
-      for (std::uint32_t v = end; v-- > begin;) visit(v);
+      for (std::uint32_t v = end; v-- > begin;) step(v);
     work += scan_work;
     if (!again || work > budget) return work;
     if (abandoned(keep_going)) return budget + 1;
@@ -138,10 +75,76 @@ __attribute__((target_clones("avx2", "default"))) std::uint64_t push_sweep_gener
   }
 }
 
+// Pulling: a vertex one of whose neighbours changed recomputes its labels as
+// the lane-wise minimum over its arcs, and if they changed makes its
+// neighbours due; until a pass changes nothing. One clone per instruction
+// set: the same integer operations, so the same labels, on every CPU.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep(
+    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
+    std::uint8_t* stale, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
+    const std::atomic<bool>* keep_going) {
+  auto* const labels = static_cast<unsigned char*>(label_rows);
+  constexpr std::size_t kRow = sizeof(Lanes);
+  auto recompute = [&](std::uint32_t v, bool) {
+    Lanes current;
+    load(current, labels + std::size_t{v} * kRow);
+    Lanes best = current;
+    const std::uint32_t first = offsets[v], last = offsets[v + 1];
+    for (std::uint32_t e = first; e < last; ++e) {
+      Lanes through;
+      load(through, labels + std::size_t{targets[e]} * kRow);
+      through += lengths[e];
+      best = best < through ? best : through;
+    }
+    if (!any_lane(current - best)) return false;
+    std::memcpy(labels + std::size_t{v} * kRow, &best, kRow);
+    for (std::uint32_t e = first; e < last; ++e) stale[targets[e]] = 1;
+    return true;
+  };
+  return passes(stale, begin, end, budget, keep_going, recompute);
+}
+
+// Pushing: a vertex whose labels dropped since it last pushed (dirty) sends
+// them, plus each arc's length, to the arc's target (the lane-wise minimum is
+// stored), and a target that drops in any lane becomes dirty. Another pass
+// is needed only for a target made dirty behind the scan (one ahead of it is
+// pushed in this pass). Branch-free: whether a lane drops is data-dependent
+// and unpredictable.
+__attribute__((target_clones("avx2", "default"))) std::uint64_t push_sweep_generic(
+    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
+    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
+    const std::atomic<bool>* keep_going) {
+  auto* const labels = static_cast<unsigned char*>(label_rows);
+  constexpr std::size_t kRow = sizeof(Lanes);
+  auto push = [&](std::uint32_t v, bool forward) {
+    Lanes from;
+    load(from, labels + std::size_t{v} * kRow);
+    bool again = false;
+    for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
+      const std::uint32_t w = targets[e];
+      unsigned char* const row = labels + std::size_t{w} * kRow;
+      Lanes to;
+      load(to, row);
+      const Lanes through = from + lengths[e];
+      const Lanes lower = through < to;
+      to = lower ? through : to;
+      std::memcpy(row, &to, kRow);
+      const bool dropped = any_lane(lower);
+      dirty[w] |= dropped;
+      again |= dropped & (forward ? w < v : w > v);
+    }
+    return again;
+  };
+  return passes(dirty, begin, end, budget, keep_going, push);
+}
+
 #if defined(__x86_64__)
 // push_sweep_generic with AVX-512 intrinsics: the comparison lands in a mask
-// register, so "any lane dropped" is one test instead of a fold (~25 % less
+// register, so "any lane dropped" is one test instead of a fold (~1.4x less
 // time on the 1M torus). The same integer operations, so the same labels.
+// The pass loop is written out here, not taken from passes(): a lambda
+// with the avx512f target stays out of line there (a call per vertex:
+// measured 1.6-2.3x slower).
 __attribute__((target("avx512f"))) std::uint64_t push_sweep_avx512(
     const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
     std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
@@ -156,11 +159,11 @@ __attribute__((target("avx512f"))) std::uint64_t push_sweep_avx512(
     auto visit = [&](std::uint32_t v) __attribute__((target("avx512f"))) {
       {
         // The rows a vertex 4 ahead will push to, fetched now: their loads
-        // stalled the loop (measured ~1.8x faster on the 1M torus; no gain
-        // for the pull kernel on small graphs, whose rows sit in L2).
-        const std::uint32_t ahead = forward ? v + 4 : v - 4;
-        if (ahead >= begin && ahead < end && dirty[ahead])
-          for (std::uint32_t e = offsets[ahead]; e < offsets[ahead + 1]; ++e)
+        // stalled the loop (~1.8x faster on the 1M torus; no gain for the
+        // pull kernel on small graphs, whose rows sit in L2).
+        const std::uint32_t next = forward ? v + 4 : v - 4;
+        if (next >= begin && next < end && dirty[next])
+          for (std::uint32_t e = offsets[next]; e < offsets[next + 1]; ++e)
             __builtin_prefetch(labels + std::size_t{targets[e]} * kRow, 1);
       }
       if (!dirty[v]) return;
