@@ -1,7 +1,7 @@
 #pragma once
 // Graph distances from 16 sources at once by relaxation sweeps: the searches
-// of mu (paper section 4.1) on small graphs, where 16-wide vector minima
-// beat one Dijkstra per source (docs/geodesic.md, "Sweeps").
+// of mu (paper section 4.1), where 16-wide vector minima beat one Dijkstra
+// per source (docs/geodesic.md, "Sweeps" and "Ordered sweeps").
 
 #include <atomic>
 #include <cstdint>
@@ -15,14 +15,15 @@ namespace topomatch {
 
 /// Reusable 16-lane distance computation over one graph. Lane k of a run
 /// holds the graph distances from sources[k]. Each vertex keeps 16 labels;
-/// a run alternates forward and backward passes over the vertices, and a
-/// vertex is recomputed, as the minimum over its arcs of neighbour label +
-/// length in every lane, only when a neighbour changed since it was last
-/// computed. When no vertex is left to recompute, every arc satisfies
-/// label(v) <= label(u) + length in every lane, so the labels are exactly the
-/// distances Dijkstra computes (integer lengths: nothing is rounded). The
-/// number of passes depends on the shape: a run gives up, leaving its labels
-/// unusable, once its work exceeds a budget.
+/// a run alternates forward and backward passes over the vertices, and
+/// updates the labels of the vertices that are due (Relaxation: pulling, a
+/// vertex is recomputed as the minimum over its arcs of neighbour label +
+/// length in every lane when a neighbour changed; pushing, a vertex whose
+/// labels dropped lowers its neighbours'). When no vertex is left due, every
+/// arc satisfies label(v) <= label(u) + length in every lane, so the labels
+/// are exactly the distances Dijkstra computes (integer lengths: nothing is
+/// rounded). The number of passes depends on the shape: a run gives up,
+/// leaving its labels unusable, once its work exceeds a budget.
 ///
 /// Memory: 64 bytes plus 1 byte per vertex. Not thread-safe; one instance per
 /// thread. The graph must outlive it.
