@@ -148,7 +148,7 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
       [&] { return OrderedSweepDistances(ordered, &use_sweeps); });
 
   // Bases [first, last) of `active` into the chunk buffers of their batch.
-  auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots) {
+  auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots, OrderedSweepDistances::Renaming renaming) {
     const std::size_t first = b * batch_bases, last = std::min(active.size(), first + batch_bases);
     for (std::size_t c = 0; c < kChunksPerBatch; ++c) {
       ChunkSums& s = batch_slots[c];
@@ -193,7 +193,7 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
         // Ordered sweeps need the batch in one component (with many
         // components, the few batches that straddle two get Dijkstra).
         OrderedSweepDistances& lanes = ordered_sweeps.local();
-        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kOrderedSweepBudget} * (hi - lo))) {
+        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kOrderedSweepBudget} * (hi - lo), renaming)) {
           for (std::size_t k = first; k < last; k += kBasesPerChunk)
             touch(batch_slots[(k - first) / kBasesPerChunk], comp0);
           // Vertex by vertex (the labels are in another order), each sum
@@ -239,8 +239,15 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   };
   for (std::size_t first = 0; first < batches; first += group) {
     const std::size_t last = std::min(batches, first + group);
-    tbb::parallel_for(first, last,
-                      [&](std::size_t b) { compute_batch(b, slots.data() + (b - first) * kChunksPerBatch); });
+    // Batches in pairs: the second of a pair reuses the first's renamed
+    // graph when both take ordered sweeps (its bases come next in selection
+    // order, so lie close by).
+    tbb::parallel_for(first, last, std::size_t{2}, [&](std::size_t b) {
+      compute_batch(b, slots.data() + (b - first) * kChunksPerBatch, OrderedSweepDistances::Renaming::fresh);
+      if (b + 1 < last)
+        compute_batch(b + 1, slots.data() + (b + 1 - first) * kChunksPerBatch,
+                      OrderedSweepDistances::Renaming::reuse_last);
+    });
     merge(first, last);
   }
   result.mu.resize(n);

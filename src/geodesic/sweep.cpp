@@ -295,22 +295,29 @@ OrderedSweepDistances::OrderedSweepDistances(const GeodesicGraph& graph, const s
 }
 
 bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end,
-                                std::uint64_t max_work) {
+                                std::uint64_t max_work, Renaming renaming) {
   assert(!sources.empty() && begin < end && end <= graph_.vertex_count());
+  if (renaming == Renaming::fresh || begin != renamed_begin_ || end != renamed_end_) rename(sources[0], begin, end);
+  std::uint32_t renamed_sources[SweepDistances::kLanes];
+  for (std::size_t k = 0; k < sources.size(); ++k) renamed_sources[k] = name_[sources[k]];
+  return lanes_.run({renamed_sources, sources.size()}, begin, end, max_work);
+}
+
+void OrderedSweepDistances::rename(std::uint32_t source, std::uint32_t begin, std::uint32_t end) {
   const std::uint32_t size = end - begin;
-  // Order [begin, end) by (distance from sources[0], index): any order gives
+  // Order [begin, end) by (distance from the source, index): any order gives
   // the same distances, this one few passes (even a small inversion makes
   // everything reached through it drop again in a later pass). A counting
   // sort in buckets 1/16 of the search's, each then sorted; where that would
   // make more than a few buckets per vertex (edge lengths far apart), one
   // comparison sort.
-  search_.run(sources[0]);
+  search_.run(source);
   const int shift = std::max(0, search_.bucket_shift() - 4);
   std::uint64_t* const distance = distance_.data();  // of begin + i, at i
   std::uint64_t last_bucket = 0;
   for (std::uint32_t i = 0; i < size; ++i) {
     distance[i] = search_.distance(begin + i);
-    assert(distance[i] != kUnreached);  // [begin, end) is sources[0]'s component
+    assert(distance[i] != kUnreached);  // [begin, end) is the source's component
     last_bucket = std::max(last_bucket, distance[i] >> shift);
   }
   std::uint32_t* const order = order_.data() + begin;
@@ -352,9 +359,8 @@ bool OrderedSweepDistances::run(std::span<const std::uint32_t> sources, std::uin
     }
     offsets[begin + i + 1] = out;
   }
-  std::uint32_t renamed_sources[SweepDistances::kLanes];
-  for (std::size_t k = 0; k < sources.size(); ++k) renamed_sources[k] = name_[sources[k]];
-  return lanes_.run({renamed_sources, sources.size()}, begin, end, max_work);
+  renamed_begin_ = begin;
+  renamed_end_ = end;
 }
 
 }  // namespace topomatch

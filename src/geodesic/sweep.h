@@ -85,7 +85,7 @@ private:
   std::uint64_t work_ = 0;
 };
 
-/// SweepDistances for graphs beyond the caches. Each run first renames the
+/// SweepDistances for graphs beyond the caches. A run first renames the
 /// vertices of [begin, end) in the order of their distance from sources[0]
 /// (one Dijkstra search, then a counting sort by bucket), and sweeps a copy
 /// of that part of the graph in the new order: passes then follow the
@@ -108,9 +108,16 @@ public:
   /// with AVX-512, slower than Dijkstra, so mu does not use it there.
   static bool fast_on_this_cpu();
 
+  /// fresh: order by the distance from sources[0]. reuse_last: keep the
+  /// order and renamed copy of the last run if it covered the same range
+  /// (a batch next to the last one: a few more pushes, one search, sort and
+  /// copy fewer); otherwise as fresh.
+  enum class Renaming { fresh, reuse_last };
+
   /// As SweepDistances::run, with one more precondition: [begin, end) is
   /// exactly the connected component of every source.
-  bool run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end, std::uint64_t max_work);
+  bool run(std::span<const std::uint32_t> sources, std::uint32_t begin, std::uint32_t end, std::uint64_t max_work,
+           Renaming renaming = Renaming::fresh);
 
   /// As SweepDistances::distance, for v in [begin, end) of the last run.
   std::uint32_t distance(std::uint32_t v, unsigned lane) const { return lanes_.distance(name_[v], lane); }
@@ -123,8 +130,12 @@ public:
   std::uint64_t work() const { return lanes_.work(); }
 
 private:
+  // Orders [begin, end) by the distance from `source` and fills renamed_.
+  void rename(std::uint32_t source, std::uint32_t begin, std::uint32_t end);
+
   const GeodesicGraph& graph_;
   Dijkstra search_;
+  std::uint32_t renamed_begin_ = 0, renamed_end_ = 0;  // the range renamed_ holds (empty: none)
   std::vector<std::uint32_t> name_;   // vertex -> its name in renamed_, within [begin, end)
   std::vector<std::uint32_t> order_;  // the vertices of [begin, end) by distance
   std::vector<std::uint64_t> distance_;  // from sources[0], of begin + i at i

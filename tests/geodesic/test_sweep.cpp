@@ -134,6 +134,16 @@ TEST(OrderedSweep, EqualsHeapDijkstraOnEachComponent) {
     EXPECT_GT(sweep.work(), 0u);
     expect_exact(g, sweep, sources, begin, end);
   }
+  // Keeping the last renaming (component 0, ordered from its middle vertex)
+  // for other sources is still exact; on another range it renames afresh.
+  for (std::uint32_t c : {0u, 2u}) {
+    const auto [begin, end] = component_range(g, c);
+    const std::vector<std::uint32_t> sources{end - 2, begin + 1, begin + (end - begin) / 5};
+    ASSERT_TRUE(sweep.run(sources, begin, end, std::uint64_t{1000} * (end - begin),
+                          OrderedSweepDistances::Renaming::reuse_last))
+        << "component " << c;
+    expect_exact(g, sweep, sources, begin, end);
+  }
 }
 
 TEST(OrderedSweep, DistanceOrderUndoesTheZigzagAndTheBudgetStillHolds) {
