@@ -4,6 +4,7 @@ target_include_directories(topomatch_testing PUBLIC ${PROJECT_SOURCE_DIR}/src ${
 target_link_libraries(topomatch_testing PUBLIC GTest::gtest topomatch_mesh)
 target_compile_definitions(topomatch_testing PRIVATE TOPOMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_subdirectory(common)
 add_subdirectory(mesh)
 add_subdirectory(geodesic)
 add_subdirectory(reeb)

@@ -8,6 +8,7 @@
 #include <queue>
 #include <utility>
 
+#include "common/cpu.h"
 #include "common/huge_pages.h"
 
 #if defined(__x86_64__)
@@ -64,19 +65,12 @@ std::uint64_t improving_arcs(const std::uint32_t*, const std::uint32_t*, std::ui
 }
 #endif
 
-bool cpu_has_avx2() {
-#if defined(__x86_64__)
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
-#endif
-}
-
 }  // namespace
 
 Dijkstra::Dijkstra(const GeodesicGraph& graph, bool vector_relax)
     : graph_(graph),
-      vector_relax_(vector_relax && kHaveVectorRelax && graph.vertex_count() <= kMaxVectorVertices && cpu_has_avx2()),
+      vector_relax_(vector_relax && kHaveVectorRelax && graph.vertex_count() <= kMaxVectorVertices &&
+                    cpu_isa() >= CpuIsa::avx2),
       queued_(graph.vertex_count(), 0) {
   const std::uint64_t half_median = std::max<std::uint64_t>(1, graph.median_length / 2);
   shift_ = std::bit_width(half_median) - 1;  // largest power of two <= half the median

@@ -135,13 +135,13 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
   tbb::enumerable_thread_specific<SweepDistances> sweeps([&ordered] { return SweepDistances(ordered); });
   const bool small = n <= kMaxSweepVertices;
-  const bool ordered_sweeps_pay = !small && OrderedSweepDistances::fast_on_this_cpu();
+  const bool sweeps_pay = SweepDistances::fast_on_this_cpu();
   const std::size_t batch_bases = SweepDistances::kLanes;
   // Sweeps only while they are cheaper: after a batch exceeds the budget, the
   // batches not yet started use Dijkstra. Which batches sweep can depend on
   // timing, but not the result: both give the exact distances, summed in
   // the same order.
-  std::atomic<bool> use_sweeps = true;
+  std::atomic<bool> use_sweeps = sweeps_pay;
   // On large graphs a failing batch costs several Dijkstra searches: the
   // runs in flight on other threads give up as soon as one fails.
   tbb::enumerable_thread_specific<OrderedSweepDistances> ordered_sweeps(
@@ -189,7 +189,7 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
           return;
         }
         use_sweeps.store(false, std::memory_order_relaxed);
-      } else if (ordered_sweeps_pay && lo == begin[comp0] && hi == begin[comp0 + 1]) {
+      } else if (lo == begin[comp0] && hi == begin[comp0 + 1]) {
         // Ordered sweeps need the batch in one component (with many
         // components, the few batches that straddle two get Dijkstra).
         OrderedSweepDistances& lanes = ordered_sweeps.local();

@@ -35,8 +35,8 @@ struct MuResult {
 /// distances from every base of positive area over mesh edges plus
 /// `extra_edges` (the short-cut edges of mesh/shortcut.h, or none): on graphs
 /// of up to 65,536 vertices 16 bases at a time by SweepDistances, on larger
-/// ones (CPUs with AVX-512) by OrderedSweepDistances, falling back to one
-/// Dijkstra per base where that is cheaper; the distances are
+/// ones by OrderedSweepDistances (both on CPUs with AVX2 or AVX-512), falling
+/// back to one Dijkstra per base where that is cheaper; the distances are
 /// exact either way, so the result does not depend on which was used. Each connected
 /// component (connected_components) is treated as its own surface: its own
 /// r, mu summed over the bases in it, mu_n with its own min and max; a component whose max mu is 0 (one vertex,

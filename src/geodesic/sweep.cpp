@@ -3,214 +3,45 @@
 #include <algorithm>
 #include <atomic>
 #include <cassert>
-#include <cstring>
 #include <iterator>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
+#include "common/cpu.h"
 #include "common/huge_pages.h"
+#include "geodesic/sweep_kernels.h"
 
 namespace topomatch {
+
+bool sweep_kernels::abandoned(const void* keep_going) {
+  const auto* flag = static_cast<const std::atomic<bool>*>(keep_going);
+  return flag != nullptr && !flag->load(std::memory_order_relaxed);
+}
+
 namespace {
-
-// One label per lane: lane-wise +, < and ?: compile to 16-wide instructions
-// where the CPU has them. Rows are read and written with memcpy (one vector
-// load or store), so no pointer to them changes type.
-using Lanes = std::uint32_t __attribute__((vector_size(SweepDistances::kLanes * sizeof(std::uint32_t))));
-
-using Words = std::uint64_t __attribute__((vector_size(sizeof(Lanes))));
-static_assert(sizeof(Lanes) == 64, "the OR fold below assumes 8 words");
 
 std::uint32_t longest_length(const GeodesicGraph& graph) {
   return graph.lengths.empty() ? 0 : *std::max_element(graph.lengths.begin(), graph.lengths.end());
 }
 
-// Whether a run was told to give up (checked between passes).
-inline bool abandoned(const std::atomic<bool>* keep_going) {
-  return keep_going != nullptr && !keep_going->load(std::memory_order_relaxed);
-}
+using SweepKernel = std::uint64_t (*)(const sweep_kernels::Sweep&);
 
-// (By reference: a vector return value would get a different ABI per clone.)
-[[gnu::always_inline]] inline void load(Lanes& x, const void* row) { std::memcpy(&x, row, sizeof x); }
-
-// Whether any lane is non-zero: an OR fold in three shuffles (a loop over
-// the lanes compiles to 16 scalar extracts).
-[[gnu::always_inline]] inline bool any_lane(const Lanes& x) {
-  Words w = reinterpret_cast<const Words&>(x);
-  w |= __builtin_shufflevector(w, w, 4, 5, 6, 7, 0, 1, 2, 3);
-  w |= __builtin_shufflevector(w, w, 2, 3, 0, 1, 4, 5, 6, 7);
-  w |= __builtin_shufflevector(w, w, 1, 0, 2, 3, 4, 5, 6, 7);
-  return w[0] != 0;
-}
-
-// Passes over [begin, end), alternating in direction, over the due vertices:
-// visit(v, forward) (with due[v] already cleared) returns whether another
-// pass is needed. Returns the work (SweepDistances::run), or more than
-// `budget` if it stopped early.
-template <class Visit>
-[[gnu::always_inline]] inline std::uint64_t passes(std::uint8_t* due, std::uint32_t begin, std::uint32_t end,
-                                                   std::uint64_t budget, const std::atomic<bool>* keep_going,
-                                                   Visit&& visit) {
-  std::uint64_t work = 0;
-  const std::uint64_t scan_work = (end - begin) / 16 + 1;
-  bool forward = true;
-  for (;;) {
-    bool again = false;
-    auto step = [&](std::uint32_t v) {
-      if (!due[v]) return;
-      due[v] = 0;
-      ++work;
-      again |= visit(v, forward);
-    };
-    if (forward)
-      for (std::uint32_t v = begin; v < end; ++v) step(v);
-    else
-      for (std::uint32_t v = end; v-- > begin;) step(v);
-    work += scan_work;
-    if (!again || work > budget) return work;
-    if (abandoned(keep_going)) return budget + 1;
-    forward = !forward;
-  }
-}
-
-// Pulling: a vertex one of whose neighbours changed recomputes its labels as
-// the lane-wise minimum over its arcs, and if they changed makes its
-// neighbours due; until a pass changes nothing. One clone per instruction
-// set: the same integer operations, so the same labels, on every CPU.
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::uint64_t sweep(
-    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* stale, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
-    const std::atomic<bool>* keep_going) {
-  auto* const labels = static_cast<unsigned char*>(label_rows);
-  constexpr std::size_t kRow = sizeof(Lanes);
-  auto recompute = [&](std::uint32_t v, bool) {
-    Lanes current;
-    load(current, labels + std::size_t{v} * kRow);
-    Lanes best = current;
-    const std::uint32_t first = offsets[v], last = offsets[v + 1];
-    for (std::uint32_t e = first; e < last; ++e) {
-      Lanes through;
-      load(through, labels + std::size_t{targets[e]} * kRow);
-      through += lengths[e];
-      best = best < through ? best : through;
-    }
-    if (!any_lane(current - best)) return false;
-    std::memcpy(labels + std::size_t{v} * kRow, &best, kRow);
-    for (std::uint32_t e = first; e < last; ++e) stale[targets[e]] = 1;
-    return true;
-  };
-  return passes(stale, begin, end, budget, keep_going, recompute);
-}
-
-// Pushing: a vertex whose labels dropped since it last pushed (dirty) sends
-// them, plus each arc's length, to the arc's target (the lane-wise minimum is
-// stored), and a target that drops in any lane becomes dirty. Another pass
-// is needed only for a target made dirty behind the scan (one ahead of it is
-// pushed in this pass). Branch-free: whether a lane drops is data-dependent
-// and unpredictable.
-__attribute__((target_clones("avx2", "default"))) std::uint64_t push_sweep_generic(
-    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
-    const std::atomic<bool>* keep_going) {
-  auto* const labels = static_cast<unsigned char*>(label_rows);
-  constexpr std::size_t kRow = sizeof(Lanes);
-  auto push = [&](std::uint32_t v, bool forward) {
-    Lanes from;
-    load(from, labels + std::size_t{v} * kRow);
-    bool again = false;
-    for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
-      const std::uint32_t w = targets[e];
-      unsigned char* const row = labels + std::size_t{w} * kRow;
-      Lanes to;
-      load(to, row);
-      const Lanes through = from + lengths[e];
-      const Lanes lower = through < to;
-      to = lower ? through : to;
-      std::memcpy(row, &to, kRow);
-      const bool dropped = any_lane(lower);
-      dirty[w] |= dropped;
-      again |= dropped & (forward ? w < v : w > v);
-    }
-    return again;
-  };
-  return passes(dirty, begin, end, budget, keep_going, push);
-}
-
+// One kernel per instruction set (sweep_kernels.h): the same integer
+// operations, so the same labels, on every CPU.
+SweepKernel sweep_kernel(SweepDistances::Relaxation relaxation, CpuIsa isa) {
+  namespace k = sweep_kernels;
+  const bool push = relaxation == SweepDistances::Relaxation::push;
 #if defined(__x86_64__)
-// push_sweep_generic with AVX-512 intrinsics: the comparison lands in a mask
-// register, so "any lane dropped" is one test instead of a fold (~1.4x less
-// time on the 1M torus). The same integer operations, so the same labels.
-// The pass loop is written out here, not taken from passes(): a lambda
-// with the avx512f target stays out of line there (a call per vertex:
-// measured 1.6-2.3x slower).
-__attribute__((target("avx512f"))) std::uint64_t push_sweep_avx512(
-    const std::uint32_t* offsets, const std::uint32_t* targets, const std::uint32_t* lengths, void* label_rows,
-    std::uint8_t* dirty, std::uint32_t begin, std::uint32_t end, std::uint64_t budget,
-    const std::atomic<bool>* keep_going) {
-  auto* const labels = static_cast<unsigned char*>(label_rows);
-  constexpr std::size_t kRow = sizeof(Lanes);
-  std::uint64_t work = 0;
-  const std::uint64_t scan_work = (end - begin) / 16 + 1;
-  bool forward = true;
-  for (;;) {
-    bool again = false;
-    auto visit = [&](std::uint32_t v) __attribute__((target("avx512f"))) {
-      {
-        // The rows a vertex 4 ahead will push to, fetched now: their loads
-        // stalled the loop (~1.8x faster on the 1M torus; no gain for the
-        // pull kernel on small graphs, whose rows sit in L2).
-        const std::uint32_t next = forward ? v + 4 : v - 4;
-        if (next >= begin && next < end && dirty[next])
-          for (std::uint32_t e = offsets[next]; e < offsets[next + 1]; ++e)
-            __builtin_prefetch(labels + std::size_t{targets[e]} * kRow, 1);
-      }
-      if (!dirty[v]) return;
-      dirty[v] = 0;
-      ++work;
-      const __m512i from = _mm512_load_si512(labels + std::size_t{v} * kRow);
-      for (std::uint32_t e = offsets[v]; e < offsets[v + 1]; ++e) {
-        const std::uint32_t w = targets[e];
-        unsigned char* const row = labels + std::size_t{w} * kRow;
-        const __m512i to = _mm512_load_si512(row);
-        const __m512i through = _mm512_add_epi32(from, _mm512_set1_epi32(static_cast<int>(lengths[e])));
-        const __mmask16 lower = _mm512_cmplt_epu32_mask(through, to);
-        _mm512_mask_store_epi32(row, lower, through);  // only the lanes that drop
-        const bool dropped = lower != 0;
-        dirty[w] |= dropped;
-        again |= dropped & (forward ? w < v : w > v);
-      }
-    };
-    if (forward)
-      for (std::uint32_t v = begin; v < end; ++v) visit(v);
-    else
-      for (std::uint32_t v = end; v-- > begin;) visit(v);
-    work += scan_work;
-    if (!again || work > budget) return work;
-    if (abandoned(keep_going)) return budget + 1;
-    forward = !forward;
+  switch (isa) {
+    case CpuIsa::avx512:
+      return push ? k::push_avx512 : k::pull_avx512;
+    case CpuIsa::avx2:
+      return push ? k::push_avx2 : k::pull_avx2;
+    case CpuIsa::baseline:
+      break;
   }
-}
-#endif
-
-using SweepKernel = std::uint64_t (*)(const std::uint32_t*, const std::uint32_t*, const std::uint32_t*, void*,
-                                      std::uint8_t*, std::uint32_t, std::uint32_t, std::uint64_t,
-                                      const std::atomic<bool>*);
-
-bool have_avx512() {
-#if defined(__x86_64__)
-  return __builtin_cpu_supports("avx512f");
 #else
-  return false;
+  (void)isa;
 #endif
-}
-
-SweepKernel push_sweep() {
-#if defined(__x86_64__)
-  if (have_avx512()) return push_sweep_avx512;
-#endif
-  return push_sweep_generic;
+  return push ? k::push_baseline : k::pull_baseline;
 }
 
 }  // namespace
@@ -218,10 +49,13 @@ SweepKernel push_sweep() {
 SweepDistances::SweepDistances(const GeodesicGraph& graph)
     : SweepDistances(graph, longest_length(graph), Relaxation::pull, nullptr) {}
 
+bool SweepDistances::fast_on_this_cpu() { return cpu_isa() >= CpuIsa::avx2; }
+
 SweepDistances::SweepDistances(const GeodesicGraph& graph, std::uint32_t longest, Relaxation relaxation,
                                const std::atomic<bool>* keep_going)
     : graph_(graph),
       relaxation_(relaxation),
+      isa_(cpu_isa()),
       keep_going_(keep_going),
       usable_(longest < (std::uint32_t{1} << 31)),
       longest_(longest),
@@ -250,8 +84,9 @@ bool SweepDistances::run(std::span<const std::uint32_t> sources, std::uint32_t b
     else
       for (std::uint32_t e = offsets[s]; e < offsets[s + 1]; ++e) stale_[targets[e]] = 1;  // due to pull
   }
-  const SweepKernel kernel = relaxation_ == Relaxation::push ? push_sweep() : sweep;
-  work_ = kernel(offsets, targets, graph_.lengths.data(), rows_.data(), stale_.data(), begin, end, max_work, keep_going_);
+  const sweep_kernels::Sweep sweep{offsets, targets, graph_.lengths.data(), reinterpret_cast<unsigned char*>(rows_.data()),
+                                   stale_.data(), begin, end, max_work, keep_going_};
+  work_ = sweep_kernel(relaxation_, isa_)(sweep);
   if (work_ > max_work) return false;
   // A distance of 2^31 - 1 or more would read as unreached (labels are capped
   // there): if the largest label plus the longest edge stays below, none is.
@@ -278,8 +113,6 @@ GeodesicGraph renaming_space(const GeodesicGraph& graph) {
 }
 
 }  // namespace
-
-bool OrderedSweepDistances::fast_on_this_cpu() { return have_avx512(); }
 
 OrderedSweepDistances::OrderedSweepDistances(const GeodesicGraph& graph, const std::atomic<bool>* keep_going)
     : graph_(graph),

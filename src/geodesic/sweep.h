@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "common/cpu.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"
 
@@ -25,6 +26,9 @@ namespace topomatch {
 /// rounded). The number of passes depends on the shape: a run gives up,
 /// leaving its labels unusable, once its work exceeds a budget.
 ///
+/// The kernel is chosen at construction for cpu_isa() (AVX-512, AVX2 or
+/// baseline x86-64); every kernel computes the same labels.
+///
 /// Memory: 64 bytes plus 1 byte per vertex. Not thread-safe; one instance per
 /// thread. The graph must outlive it.
 class SweepDistances {
@@ -40,6 +44,12 @@ public:
   enum class Relaxation { pull, push };
 
   explicit SweepDistances(const GeodesicGraph& graph);
+
+  /// Whether the CPU has AVX2 or AVX-512 (cpu_isa()), where sweeps beat
+  /// Dijkstra's searches. The baseline kernel (SSE2 has no unsigned 32-bit
+  /// minimum) was measured ~2.5x slower than Dijkstra at 10k vertices: mu
+  /// does not sweep there.
+  static bool fast_on_this_cpu();
   /// For a graph whose arcs may change between runs (OrderedSweepDistances):
   /// `longest` bounds every arc length it will ever hold. If `keep_going` is
   /// not null, a run gives up (returns false) at the end of a pass once it
@@ -74,10 +84,11 @@ public:
 private:
   const GeodesicGraph& graph_;
   Relaxation relaxation_ = Relaxation::pull;
+  CpuIsa isa_ = CpuIsa::baseline;  // the kernel's instruction set, chosen at construction
   const std::atomic<bool>* keep_going_ = nullptr;
   bool usable_ = false;      // every length < 2^31, so label + length never wraps
   std::uint32_t longest_ = 0;
-  struct alignas(64) Row {
+  struct alignas(64) Row {  // sweep_kernels::kRowBytes
     std::uint32_t label[kLanes];
   };
   std::vector<Row> rows_;  // one cache line of labels per vertex
@@ -102,11 +113,6 @@ public:
   // lanes_ refers to renamed_: not copyable or movable.
   OrderedSweepDistances(const OrderedSweepDistances&) = delete;
   OrderedSweepDistances& operator=(const OrderedSweepDistances&) = delete;
-
-  /// Whether the CPU has AVX-512, where the push kernel beats Dijkstra
-  /// (~2x on the 1M torus); with AVX2 alone it was measured ~3x slower than
-  /// with AVX-512, slower than Dijkstra, so mu does not use it there.
-  static bool fast_on_this_cpu();
 
   /// fresh: order by the distance from sources[0]. reuse_last: keep the
   /// order and renamed copy of the last run if it covered the same range

@@ -248,7 +248,7 @@ TEST(Sweep, MuOfSweptBatchesIsTheDocumentedSum) {
 
 TEST(Sweep, MuOfALargeGraphIsTheDocumentedSum) {
   // Beyond 65,536 vertices mu uses OrderedSweepDistances (where the CPU has
-  // AVX-512) for batches within one component, Dijkstra for the rest.
+  // AVX2 or AVX-512) for batches within one component, Dijkstra for the rest.
   const TriMesh m = geotest::joined(make_torus(1.0, 0.3, 300, 230), make_icosphere(2));
   const GeodesicGraph g0 = build_geodesic_graph(m, {});
   const GeodesicGraph g = permute_graph(g0, locality_order(g0));

@@ -1,0 +1,1 @@
+topomatch_layer_tests(common DEPS topomatch_common)
