@@ -25,11 +25,12 @@ constexpr std::size_t kBasesPerChunk = 8;
 
 // SweepDistances for graphs up to this many vertices (64 bytes of labels
 // each: 4 MB, within the caches); larger ones use OrderedSweepDistances. The
-// budget is this much work per vertex of the range (about the break-even
-// with 16 Dijkstra searches, measured: docs/geodesic.md, "Sweeps" and
-// "Ordered sweeps").
+// budget is this much work per vertex of the range (a little under the
+// break-even with 16 Dijkstra searches: ~39 with AVX-512, ~32 with AVX2 at
+// 10k vertices, ~11-14 and ~8 for ordered sweeps at 1M; docs/geodesic.md,
+// "Sweeps" and "Ordered sweeps").
 constexpr std::size_t kMaxSweepVertices = std::size_t{1} << 16;
-constexpr std::uint32_t kSweepBudget = 20;
+constexpr std::uint32_t kSweepBudget = 30;
 constexpr std::uint32_t kOrderedSweepBudget = 8;
 
 // One chunk's partial sums: dense values over the components its bases lie
@@ -129,12 +130,16 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   constexpr std::size_t kChunksPerBatch = SweepDistances::kLanes / kBasesPerChunk;
   static_assert(kChunksPerBatch * kBasesPerChunk == SweepDistances::kLanes);
   const std::size_t batches = (chunks + kChunksPerBatch - 1) / kChunksPerBatch;
+  // Small graphs: all batches in one group if their buffers fit in 64 MB
+  // (8M doubles), so no thread waits at a merge. Large ones: two batches per
+  // thread, in pairs.
   const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-  const std::size_t group = std::max<std::size_t>(1, std::min(batches, 2 * threads));
+  const bool small = n <= kMaxSweepVertices;
+  const std::size_t group = std::max<std::size_t>(
+      1, std::min(batches, small ? (std::size_t{8} << 20) / (n * kChunksPerBatch) : 2 * threads));
   std::vector<ChunkSums> slots(group * kChunksPerBatch);
   tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
   tbb::enumerable_thread_specific<SweepDistances> sweeps([&ordered] { return SweepDistances(ordered); });
-  const bool small = n <= kMaxSweepVertices;
   const bool sweeps_pay = SweepDistances::fast_on_this_cpu();
   const std::size_t batch_bases = SweepDistances::kLanes;
   // Sweeps only while they are cheaper: after a batch exceeds the budget, the
@@ -239,15 +244,16 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   };
   for (std::size_t first = 0; first < batches; first += group) {
     const std::size_t last = std::min(batches, first + group);
-    // Batches in pairs: the second of a pair reuses the first's renamed
-    // graph when both take ordered sweeps (its bases come next in selection
-    // order, so lie close by).
-    tbb::parallel_for(first, last, std::size_t{2}, [&](std::size_t b) {
+    // Large graphs: batches in pairs, the second of a pair reusing the
+    // first's renamed graph when both take ordered sweeps (its bases come
+    // next in selection order, so lie close by).
+    const std::size_t step = small ? 1 : 2;
+    tbb::parallel_for(first, last, step, [&](std::size_t b) {
       compute_batch(b, slots.data() + (b - first) * kChunksPerBatch, OrderedSweepDistances::Renaming::fresh);
-      if (b + 1 < last)
+      if (step == 2 && b + 1 < last)
         compute_batch(b + 1, slots.data() + (b + 1 - first) * kChunksPerBatch,
                       OrderedSweepDistances::Renaming::reuse_last);
-    });
+    }, tbb::simple_partitioner{});  // one task per batch or pair: a few ms each, evenly shared
     merge(first, last);
   }
   result.mu.resize(n);

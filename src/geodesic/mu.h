@@ -48,7 +48,9 @@ struct MuResult {
 /// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
 /// bytes per vertex for p threads (+8 p after a 64-bit label fallback; +65 p
 /// with sweeps; +~100 p bytes per vertex and +8 p per arc with ordered
-/// sweeps), and the result.
+/// sweeps), the partial sums (16 bytes per vertex per batch in flight: on
+/// graphs up to 65,536 vertices every batch at once, at most 64 MB), and the
+/// result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or
 /// coordinate is invalid, an extra edge is invalid (build_geodesic_graph) or
 /// base_radius_factor is not finite and > 0.
