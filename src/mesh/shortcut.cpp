@@ -58,15 +58,16 @@ bool segment_in_union(P2 a, P2 b, double len, const Region* const* tris, std::si
     for (int k = 0; k < 3 && lo <= hi; ++k) {
       const P2 e = r.e[k];
       const double el = r.el[k];
-      // Signed distance to the edge line, positive inside, linear along the segment.
-      double d0 = cross2(e, a - r.t[k]) / el, d1 = cross2(e, b - r.t[k]) / el;
-      double slope = d1 - d0;
-      if (std::abs(slope) <= 1e-300) {
-        if (d0 < -eps) hi = -1;
+      // The signed distance to the edge line (positive inside, linear along
+      // the segment) times el: one division per edge instead of three.
+      const double d0 = cross2(e, a - r.t[k]), d1 = cross2(e, b - r.t[k]);
+      const double slope = d1 - d0, grown = -eps * el;
+      if (std::abs(slope) <= 1e-300 * el) {
+        if (d0 < grown) hi = -1;
       } else if (slope > 0) {
-        lo = std::max(lo, (-eps - d0) / slope);
+        lo = std::max(lo, (grown - d0) / slope);
       } else {
-        hi = std::min(hi, (-eps - d0) / slope);
+        hi = std::min(hi, (grown - d0) / slope);
       }
     }
     if (lo <= hi) cover[covers++] = {lo, hi};
