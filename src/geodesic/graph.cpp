@@ -216,17 +216,19 @@ GeodesicGraph permute_graph(const GeodesicGraph& graph, std::span<const std::uin
   // Each vertex's list lands in its own place: vertices in parallel, the
   // same graph whatever the threads.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> arcs;  // (new target, length) of one vertex
+    // One vertex's arcs as (new target << 32 | length): one integer compare
+    // per step of the sort, the order of (target, length) pairs.
+    std::vector<std::uint64_t> arcs;
     for (std::size_t w = range.begin(); w < range.end(); ++w) {
       const std::uint32_t u = old_id[w];
       arcs.clear();
       for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e)
-        arcs.emplace_back(new_id[graph.targets[e]], graph.lengths[e]);
+        arcs.push_back(std::uint64_t{new_id[graph.targets[e]]} << 32 | graph.lengths[e]);
       std::sort(arcs.begin(), arcs.end());
       std::uint32_t out = g.offsets[w];
-      for (const auto& [t, len] : arcs) {
-        g.targets[out] = t;
-        g.lengths[out++] = len;
+      for (const std::uint64_t arc : arcs) {
+        g.targets[out] = static_cast<std::uint32_t>(arc >> 32);
+        g.lengths[out++] = static_cast<std::uint32_t>(arc);
       }
     }
   });
