@@ -1,9 +1,11 @@
 #include "mesh/resample.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <tuple>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -27,65 +29,57 @@ EdgeKey edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<EdgeKey>(a) << 32) | b;
 }
 
-// Edge table of one pass: the sorted distinct edges and, per triangle, the id
-// of each local edge k = (tri[k], tri[k+1]) and of its longest edge.
-struct EdgeTable {
-  std::vector<EdgeKey> keys;
+// The mesh's longest edge. (distance is symmetric bit for bit, so an edge
+// has one length whichever triangle it is measured in.)
+double longest_edge(const TriMesh& m) {
+  double longest = 0;
+  for (const Triangle& tri : m.triangles)
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, distance(m.positions[tri[k]], m.positions[tri[(k + 1) % 3]]));
+  return longest;
+}
+
+// Per triangle: the local index k of its longest edge (tri[k], tri[k+1]),
+// ties broken by the (smaller, larger) vertex ids, and that edge's length.
+struct Longest {
+  std::vector<std::uint8_t> local;
   std::vector<double> length;
-  std::vector<std::array<std::uint32_t, 3>> tri_edges;
-  std::vector<std::uint8_t> longest;       // local index 0..2
-  std::vector<std::uint32_t> first, tris;  // CSR edge -> triangles
 };
 
-EdgeTable build_edges(const TriMesh& m) {
-  EdgeTable t;
+Longest longest_edges(const TriMesh& m) {
+  Longest r;
   const std::size_t nt = m.triangles.size();
-  const std::size_t n = m.vertex_count();
-  // (key, 3 * tri + k) in ascending order: a counting sort by the lower
-  // vertex, then each vertex's few entries sorted. The pairs are distinct, so
-  // this is exactly the order of one sort of them all, at O(T) cost.
-  std::vector<std::uint32_t> bucket(n + 1, 0);
-  for (const Triangle& tri : m.triangles)
-    for (int k = 0; k < 3; ++k) ++bucket[std::min(tri[k], tri[(k + 1) % 3]) + 1];
-  for (std::size_t v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
-  std::vector<std::pair<EdgeKey, std::uint32_t>> pairs(3 * nt);
-  {
-    std::vector<std::uint32_t> fill(bucket.begin(), bucket.end() - 1);
-    for (std::size_t i = 0; i < nt; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
-        pairs[fill[std::min(a, b)]++] = {edge_key(a, b), static_cast<std::uint32_t>(3 * i + k)};
-      }
-  }
-  for (std::size_t v = 0; v < n; ++v) std::sort(pairs.begin() + bucket[v], pairs.begin() + bucket[v + 1]);
-  t.tri_edges.resize(nt);
-  t.keys.reserve(pairs.size() / 2 + 1);
-  t.length.reserve(pairs.size() / 2 + 1);
-  t.first.reserve(pairs.size() / 2 + 2);
-  t.tris.reserve(pairs.size());
-  t.first.push_back(0);
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (i == 0 || pairs[i].first != pairs[i - 1].first) {
-      if (i > 0) t.first.push_back(static_cast<std::uint32_t>(i));
-      EdgeKey key = pairs[i].first;
-      t.keys.push_back(key);
-      t.length.push_back(distance(m.positions[key >> 32], m.positions[key & 0xffffffffu]));
-    }
-    auto id = static_cast<std::uint32_t>(t.keys.size() - 1);
-    t.tri_edges[pairs[i].second / 3][pairs[i].second % 3] = id;
-    t.tris.push_back(pairs[i].second / 3);
-  }
-  t.first.push_back(static_cast<std::uint32_t>(pairs.size()));
-  t.longest.resize(nt);
+  r.local.resize(nt);
+  r.length.resize(nt);
   for (std::size_t i = 0; i < nt; ++i) {
+    const Triangle& tri = m.triangles[i];
+    std::array<double, 3> len;
+    for (int k = 0; k < 3; ++k) len[k] = distance(m.positions[tri[k]], m.positions[tri[(k + 1) % 3]]);
+    auto key = [&tri](int k) { return edge_key(tri[k], tri[(k + 1) % 3]); };
     int best = 0;
-    for (int k = 1; k < 3; ++k) {
-      std::uint32_t a = t.tri_edges[i][k], b = t.tri_edges[i][best];
-      if (std::tie(t.length[a], t.keys[a]) > std::tie(t.length[b], t.keys[b])) best = k;
-    }
-    t.longest[i] = static_cast<std::uint8_t>(best);
+    for (int k = 1; k < 3; ++k)
+      if (len[k] > len[best] || (len[k] == len[best] && key(k) > key(best))) best = k;
+    r.local[i] = static_cast<std::uint8_t>(best);
+    r.length[i] = len[best];
   }
-  return t;
+  return r;
+}
+
+// Vertex -> the triangles holding it, as CSR: triangles first[v] .. first[v + 1].
+struct VertexTriangles {
+  std::vector<std::uint32_t> first, tris;
+};
+
+VertexTriangles vertex_triangles(const TriMesh& m) {
+  VertexTriangles vt;
+  vt.first.assign(m.vertex_count() + 1, 0);
+  for (const Triangle& tri : m.triangles)
+    for (std::uint32_t v : tri) ++vt.first[v + 1];
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) vt.first[v + 1] += vt.first[v];
+  vt.tris.resize(vt.first.back());
+  std::vector<std::uint32_t> fill(vt.first.begin(), vt.first.end() - 1);
+  for (std::size_t i = 0; i < m.triangles.size(); ++i)
+    for (std::uint32_t v : m.triangles[i]) vt.tris[fill[v]++] = static_cast<std::uint32_t>(i);
+  return vt;
 }
 
 }  // namespace
@@ -112,76 +106,83 @@ ResampleResult resample(const TriMesh& mesh, const ResampleOptions& options) {
   }
   TriMesh& m = result.mesh;
 
-  // The longest edge decides whether a pass is needed; most meshes need none,
-  // and the last pass is known without the edge table (a sort of 3 T entries).
-  // (distance is symmetric bit for bit, so this equals the table's maximum.)
-  auto longest_edge = [&m] {
-    double longest = 0;
-    for (const Triangle& tri : m.triangles)
-      for (int k = 0; k < 3; ++k)
-        longest = std::max(longest, distance(m.positions[tri[k]], m.positions[tri[(k + 1) % 3]]));
-    return longest;
-  };
+  // Each pass touches only the triangles around the edges it splits (few,
+  // after the first passes), so it keeps no table of all edges: the marked
+  // edges are a set, found through the triangles around their vertices.
   for (;;) {
-    const double longest = longest_edge();
-    result.longest_edge = longest;
-    if (longest <= p) break;
-    EdgeTable t = build_edges(m);
-    const double q = std::max(p, longest / 2);
+    result.longest_edge = longest_edge(m);  // most meshes need no pass
+    if (result.longest_edge <= p) break;
+    const double q = std::max(p, result.longest_edge / 2);
+    const Longest longest = longest_edges(m);
+    const std::size_t nt = m.triangles.size();
+    auto longest_key = [&](std::size_t i) {
+      const Triangle& tri = m.triangles[i];
+      const int l = longest.local[i];
+      return edge_key(tri[l], tri[(l + 1) % 3]);
+    };
 
     // Mark the longest edge of every long triangle, then close: a triangle with
     // any marked edge gets its longest edge marked too (keeps shapes bounded).
-    std::vector<std::uint8_t> marked(t.keys.size(), 0);
-    std::vector<std::uint32_t> work;
-    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-      std::uint32_t e = t.tri_edges[i][t.longest[i]];
-      if (t.length[e] > q && !marked[e]) marked[e] = 1, work.push_back(e);
-    }
+    const VertexTriangles around = vertex_triangles(m);
+    std::unordered_set<EdgeKey> marked;
+    std::vector<EdgeKey> work;
+    std::vector<std::uint8_t> split(nt, 0);  // holds a marked edge
+    auto mark = [&](EdgeKey e) {
+      if (marked.insert(e).second) work.push_back(e);
+    };
+    for (std::size_t i = 0; i < nt; ++i)
+      if (longest.length[i] > q) mark(longest_key(i));
     while (!work.empty()) {
-      std::uint32_t e = work.back();
+      const EdgeKey e = work.back();
       work.pop_back();
-      for (std::uint32_t s = t.first[e]; s < t.first[e + 1]; ++s) {
-        std::uint32_t tri = t.tris[s];
-        std::uint32_t l = t.tri_edges[tri][t.longest[tri]];
-        if (!marked[l]) marked[l] = 1, work.push_back(l);
+      const auto a = static_cast<std::uint32_t>(e >> 32), b = static_cast<std::uint32_t>(e);
+      for (std::uint32_t s = around.first[a]; s < around.first[a + 1]; ++s) {
+        const std::uint32_t tri = around.tris[s];
+        const Triangle& t = m.triangles[tri];
+        if (t[0] != b && t[1] != b && t[2] != b) continue;
+        split[tri] = 1;
+        mark(longest_key(tri));
       }
     }
-    std::size_t splits = static_cast<std::size_t>(std::count(marked.begin(), marked.end(), 1));
+    const std::size_t splits = marked.size();
     if (m.vertex_count() + splits > options.max_vertices || m.vertex_count() + splits >= (std::size_t{1} << 32)) {
       result.budget_exhausted = true;
       break;
     }
 
-    std::vector<std::uint32_t> midpoint(t.keys.size(), 0);
-    for (std::size_t e = 0; e < t.keys.size(); ++e)
-      if (marked[e]) {
-        midpoint[e] = static_cast<std::uint32_t>(m.positions.size());
-        Vec3 mid = lerp(m.positions[t.keys[e] >> 32], m.positions[t.keys[e] & 0xffffffffu], 0.5);
-        m.positions.push_back(mid);
-      }
+    // Midpoints numbered in ascending edge key order.
+    std::vector<EdgeKey> keys(marked.begin(), marked.end());
+    std::sort(keys.begin(), keys.end());
+    const auto first_midpoint = static_cast<std::uint32_t>(m.positions.size());
+    for (const EdgeKey e : keys) m.positions.push_back(lerp(m.positions[e >> 32], m.positions[e & 0xffffffffu], 0.5));
+    // The midpoint of edge (u, v), or 0 if it is not split (vertex 0 is never a midpoint).
+    auto midpoint = [&](std::uint32_t u, std::uint32_t v) -> std::uint32_t {
+      const EdgeKey e = edge_key(u, v);
+      const auto it = std::lower_bound(keys.begin(), keys.end(), e);
+      return it != keys.end() && *it == e ? first_midpoint + static_cast<std::uint32_t>(it - keys.begin()) : 0;
+    };
     std::vector<Triangle> next;
-    next.reserve(m.triangles.size() * 2);
-    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-      const int l = t.longest[i];
+    next.reserve(nt + 3 * splits);
+    for (std::size_t i = 0; i < nt; ++i) {
       const Triangle& tri = m.triangles[i];
-      const std::uint32_t le = t.tri_edges[i][l], ne = t.tri_edges[i][(l + 1) % 3], pe = t.tri_edges[i][(l + 2) % 3];
-      if (!marked[le]) {
+      if (!split[i]) {
         next.push_back(tri);
         continue;
       }
-      // a-b is the longest edge, then b-c, c-a; mab, mbc, mca their midpoints.
+      // a-b is the longest edge (always split here), then b-c, c-a; mab, mbc, mca their midpoints.
+      const int l = longest.local[i];
       const std::uint32_t a = tri[l], b = tri[(l + 1) % 3], c = tri[(l + 2) % 3];
-      const std::uint32_t mab = midpoint[le], mbc = midpoint[ne], mca = midpoint[pe];
-      if (marked[ne] && marked[pe]) {
+      const std::uint32_t mab = midpoint(a, b), mbc = midpoint(b, c), mca = midpoint(c, a);
+      if (mbc && mca) {
         next.push_back(Triangle{a, mab, mca});
         next.push_back(Triangle{mab, b, mbc});
         next.push_back(Triangle{mca, mbc, c});
         next.push_back(Triangle{mab, mbc, mca});
-      } else if (marked[ne]) {
+      } else if (mbc) {
         next.push_back(Triangle{a, mab, c});
         next.push_back(Triangle{mab, b, mbc});
         next.push_back(Triangle{mab, mbc, c});
-      } else if (marked[pe]) {
+      } else if (mca) {
         next.push_back(Triangle{mab, b, c});
         next.push_back(Triangle{a, mab, mca});
         next.push_back(Triangle{mab, c, mca});
