@@ -327,6 +327,37 @@ bool Dijkstra::drain(std::uint64_t limit) {
   return !overflow;
 }
 
+std::vector<std::uint32_t> distance_order(const GeodesicGraph& graph, const Components& comps) {
+  const std::size_t n = graph.vertex_count();
+  assert(comps.vertex_component.size() == n);
+  // Each component's vertices, in index order (a counting sort by component).
+  std::vector<std::uint32_t> begin(comps.count + 1, 0);
+  for (std::size_t v = 0; v < n; ++v) ++begin[comps.vertex_component[v] + 1];
+  for (std::uint32_t c = 0; c < comps.count; ++c) begin[c + 1] += begin[c];
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (std::size_t v = 0; v < n; ++v) order[fill[comps.vertex_component[v]]++] = static_cast<std::uint32_t>(v);
+  }
+  Dijkstra search(graph);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  for (std::uint32_t c = 0; c < comps.count; ++c) {
+    const std::span<std::uint32_t> members(order.data() + begin[c], begin[c + 1] - begin[c]);
+    search.run(members[0]);  // the component's lowest vertex
+    std::uint32_t far = members[0];
+    for (const std::uint32_t v : members)
+      if (search.distance(v) > search.distance(far)) far = v;
+    search.run(far);
+    keyed.clear();
+    for (const std::uint32_t v : members) keyed.emplace_back(search.distance(v), v);
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t i = 0; i < keyed.size(); ++i) members[i] = keyed[i].second;
+  }
+  std::vector<std::uint32_t> new_id(n);
+  for (std::size_t i = 0; i < n; ++i) new_id[order[i]] = static_cast<std::uint32_t>(i);
+  return new_id;
+}
+
 std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source, std::uint64_t limit) {
   std::vector<std::uint64_t> dist(graph.vertex_count(), kUnreached);
   using Entry = std::pair<std::uint64_t, std::uint32_t>;

@@ -115,6 +115,19 @@ private:
   std::vector<std::vector<std::uint32_t>> buckets_;
 };
 
+/// A vertex order in which relaxation sweeps converge in fewer passes than
+/// in locality_order: within each connected component (one contiguous range
+/// of new ids, the ranges in order of the components' lowest vertex, as
+/// locality_order), vertices by (graph distance from the component's vertex
+/// farthest from its lowest vertex, index); the farthest vertex is the
+/// lowest index among those at the largest distance. Shortest paths from
+/// anywhere then run mostly with or against this order, which the sweeps'
+/// forward and backward passes follow (docs/geodesic.md, "Sweep order").
+/// `components` is connected_components(graph). Returns new_id[v], a
+/// permutation of [0, V). Deterministic. Cost: two searches per component
+/// and a sort, O((V + E) + V log V).
+std::vector<std::uint32_t> distance_order(const GeodesicGraph& graph, const Components& components);
+
 /// Plain binary-heap Dijkstra (the paper's VLIST as std::priority_queue),
 /// allocating on every call: the reference the bucket queue is tested and
 /// benchmarked against. Same semantics as Dijkstra::run; returns V distances.

@@ -53,6 +53,17 @@ void check_options(const MuOptions& options) {
     throw InputError(fmt::format("mu: base radius factor {} must be finite and > 0", options.base_radius_factor));
 }
 
+// The vertex order mu searches in: on graphs that sweep in the caches,
+// distance_order (~30 % less sweep work than locality_order over the 10k
+// watertight-train meshes); larger ones keep locality_order, whose
+// breadth-first layers keep neighbours closer in memory for Dijkstra and
+// whose ordered sweeps rename the graph per batch anyway.
+std::vector<std::uint32_t> search_order(const GeodesicGraph& graph, const Components& components) {
+  if (graph.vertex_count() <= kMaxSweepVertices && SweepDistances::fast_on_this_cpu())
+    return distance_order(graph, components);
+  return locality_order(graph);
+}
+
 // Components and their areas (summed in vertex order), checking every area.
 struct Prepared {
   Components comps;
@@ -73,7 +84,7 @@ Prepared prepare(const GeodesicGraph& graph, std::span<const double> vertex_area
 }
 
 // Everything after the checks, on `ordered` = permute_graph(original, new_id)
-// with new_id = locality_order(original). Distances are exact integers, so
+// with new_id = search_order(original). Distances are exact integers, so
 // they do not depend on the vertex names; bases are chosen in the original
 // vertex order (select_bases' scan_order) and every floating-point sum runs
 // in the same order as on the original graph: the result is bit-identical.
@@ -94,7 +105,7 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   result.radius = result.component_radius[largest];
   result.components = comps.count;
 
-  // Component c is the range [begin[c], begin[c + 1]) of new ids (locality_order).
+  // Component c is the range [begin[c], begin[c + 1]) of new ids (search_order).
   std::vector<std::uint32_t> begin(comps.count + 1, 0);
   std::vector<std::uint32_t> ordered_component(n);
   std::vector<double> ordered_areas(n);
@@ -288,7 +299,7 @@ MuResult compute_mu(const TriMesh& mesh, std::span<const WeightedEdge> extra_edg
   const std::vector<double> areas = vertex_areas(mesh);
   check_options(options);
   Prepared prep = prepare(graph, areas);
-  const std::vector<std::uint32_t> new_id = locality_order(graph);
+  const std::vector<std::uint32_t> new_id = search_order(graph, prep.comps);
   GeodesicGraph ordered = permute_graph(graph, new_id);
   graph = GeodesicGraph{};  // only one copy of the graph in memory during the searches
   return finish(ordered, areas, std::move(prep), new_id, options);
@@ -301,7 +312,7 @@ MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_a
     throw InputError(fmt::format("mu: {} vertex areas for {} vertices", vertex_areas.size(), n));
   check_options(options);
   Prepared prep = prepare(graph, vertex_areas);
-  const std::vector<std::uint32_t> new_id = locality_order(graph);
+  const std::vector<std::uint32_t> new_id = search_order(graph, prep.comps);
   return finish(permute_graph(graph, new_id), vertex_areas, std::move(prep), new_id, options);
 }
 

@@ -43,8 +43,9 @@ struct MuResult {
 /// zero area) gets mu_n = 0. Every value is finite and mu_n is in [0, 1].
 ///
 /// Runs the per-base searches in parallel with oneTBB; the result is the same
-/// bit for bit for any thread count. The searches run on a locality-ordered
-/// copy of the graph (locality_order, permute_graph; docs/performance.md);
+/// bit for bit for any thread count. The searches run on a renamed copy of
+/// the graph (permute_graph; distance_order on graphs of up to 65,536
+/// vertices where sweeps run, locality_order beyond; docs/geodesic.md);
 /// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
 /// bytes per vertex for p threads (+8 p after a 64-bit label fallback; +65 p
 /// with sweeps; +~100 p bytes per vertex and +8 p per arc with ordered
