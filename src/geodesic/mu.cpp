@@ -23,15 +23,16 @@ namespace {
 // chunk in base order, then chunks in chunk order) never depends on threads.
 constexpr std::size_t kBasesPerChunk = 8;
 
-// SweepDistances for graphs up to this many vertices (64 bytes of labels
-// each: 4 MB, within the caches); larger ones use OrderedSweepDistances. The
-// budget is this much work per vertex of the range (a little under the
-// break-even with 16 Dijkstra searches: ~39 with AVX-512, ~32 with AVX2 at
-// 10k vertices, ~11-14 and ~8 for ordered sweeps at 1M; docs/geodesic.md,
-// "Sweeps" and "Ordered sweeps").
+// Every graph is searched by SweepDistances in distance_order: up to this
+// many vertices (64 bytes of labels each: 4 MB, within the caches) pulling,
+// beyond pushing. The budget is this much work per vertex of the range, a
+// little under the break-even with 16 Dijkstra searches (pulling: ~39 with
+// AVX-512, ~32 with AVX2 at 10k vertices; pushing: ~21 on igea, 134k
+// vertices, ~25 on the 1M torus; docs/geodesic.md, "Sweeps" and "Pushing
+// in distance order").
 constexpr std::size_t kMaxSweepVertices = std::size_t{1} << 16;
 constexpr std::uint32_t kSweepBudget = 30;
-constexpr std::uint32_t kOrderedSweepBudget = 8;
+constexpr std::uint32_t kPushSweepBudget = 20;
 
 // One chunk's partial sums: dense values over the components its bases lie
 // in (each component is one contiguous range of the locality-ordered graph),
@@ -53,14 +54,12 @@ void check_options(const MuOptions& options) {
     throw InputError(fmt::format("mu: base radius factor {} must be finite and > 0", options.base_radius_factor));
 }
 
-// The vertex order mu searches in: on graphs that sweep in the caches,
-// distance_order (~30 % less sweep work than locality_order over the 10k
-// watertight-train meshes); larger ones keep locality_order, whose
-// breadth-first layers keep neighbours closer in memory for Dijkstra and
-// whose ordered sweeps rename the graph per batch anyway.
+// The vertex order mu searches in: distance_order where mu sweeps (~30 %
+// less sweep work than locality_order at 10k vertices, and what makes
+// pushing converge on large graphs), else locality_order, whose
+// breadth-first layers keep neighbours closer in memory for Dijkstra.
 std::vector<std::uint32_t> search_order(const GeodesicGraph& graph, const Components& components) {
-  if (graph.vertex_count() <= kMaxSweepVertices && SweepDistances::fast_on_this_cpu())
-    return distance_order(graph, components);
+  if (SweepDistances::fast_on_this_cpu()) return distance_order(graph, components);
   return locality_order(graph);
 }
 
@@ -143,28 +142,28 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   const std::size_t batches = (chunks + kChunksPerBatch - 1) / kChunksPerBatch;
   // Small graphs: all batches in one group if their buffers fit in 64 MB
   // (8M doubles), so no thread waits at a merge. Large ones: two batches per
-  // thread, in pairs.
+  // thread.
   const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
   const bool small = n <= kMaxSweepVertices;
   const std::size_t group = std::max<std::size_t>(
       1, std::min(batches, small ? (std::size_t{8} << 20) / (n * kChunksPerBatch) : 2 * threads));
   std::vector<ChunkSums> slots(group * kChunksPerBatch);
-  tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
-  tbb::enumerable_thread_specific<SweepDistances> sweeps([&ordered] { return SweepDistances(ordered); });
-  const bool sweeps_pay = SweepDistances::fast_on_this_cpu();
-  const std::size_t batch_bases = SweepDistances::kLanes;
   // Sweeps only while they are cheaper: after a batch exceeds the budget, the
   // batches not yet started use Dijkstra. Which batches sweep can depend on
   // timing, but not the result: both give the exact distances, summed in
   // the same order.
-  std::atomic<bool> use_sweeps = sweeps_pay;
+  std::atomic<bool> use_sweeps = SweepDistances::fast_on_this_cpu();
+  tbb::enumerable_thread_specific<Dijkstra> searches([&ordered] { return Dijkstra(ordered); });
   // On large graphs a failing batch costs several Dijkstra searches: the
   // runs in flight on other threads give up as soon as one fails.
-  tbb::enumerable_thread_specific<OrderedSweepDistances> ordered_sweeps(
-      [&] { return OrderedSweepDistances(ordered, &use_sweeps); });
+  tbb::enumerable_thread_specific<SweepDistances> sweeps([&] {
+    return small ? SweepDistances(ordered) : SweepDistances(ordered, SweepDistances::Relaxation::push, &use_sweeps);
+  });
+  const std::uint64_t budget_per_vertex = small ? kSweepBudget : kPushSweepBudget;
+  const std::size_t batch_bases = SweepDistances::kLanes;
 
   // Bases [first, last) of `active` into the chunk buffers of their batch.
-  auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots, OrderedSweepDistances::Renaming renaming) {
+  auto compute_batch = [&](std::size_t b, ChunkSums* batch_slots) {
     const std::size_t first = b * batch_bases, last = std::min(active.size(), first + batch_bases);
     for (std::size_t c = 0; c < kChunksPerBatch; ++c) {
       ChunkSums& s = batch_slots[c];
@@ -189,42 +188,34 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
         lo = std::min(lo, begin[comp]);
         hi = std::max(hi, begin[comp + 1]);
       }
-      const std::uint32_t comp0 = ordered_component[sources[0]];
-      if (small) {
-        SweepDistances& lanes = sweeps.local();
-        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kSweepBudget} * (hi - lo))) {
-          for (std::size_t k = first; k < last; ++k) {  // base order within each chunk
-            ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
-            const double a = result.base_areas[active[k]];
-            const std::uint32_t comp = ordered_component[sources[k - first]];
-            const auto lane = static_cast<unsigned>(k - first);
-            touch(s, comp);
-            for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v)
-              s.sum[v] += static_cast<double>(lanes.distance(v, lane)) * a;
-          }
-          return;
-        }
-        use_sweeps.store(false, std::memory_order_relaxed);
-      } else if (lo == begin[comp0] && hi == begin[comp0 + 1]) {
-        // Ordered sweeps need the batch in one component (with many
-        // components, the few batches that straddle two get Dijkstra).
-        OrderedSweepDistances& lanes = ordered_sweeps.local();
-        if (lanes.run({sources, last - first}, lo, hi, std::uint64_t{kOrderedSweepBudget} * (hi - lo), renaming)) {
+      SweepDistances& lanes = sweeps.local();
+      if (lanes.run({sources, last - first}, lo, hi, budget_per_vertex * (hi - lo))) {
+        const std::uint32_t comp0 = ordered_component[sources[0]];
+        if (lo == begin[comp0] && hi == begin[comp0 + 1]) {
+          // One component: vertex by vertex, one row of labels at a time
+          // (lane by lane would read every row 16 times), each sum still
+          // adding its bases in base order.
           for (std::size_t k = first; k < last; k += kBasesPerChunk)
             touch(batch_slots[(k - first) / kBasesPerChunk], comp0);
-          // Vertex by vertex (the labels are in another order), each sum
-          // still adding its bases in base order.
-          for (std::uint32_t v = lo; v < hi; ++v) {
-            if (v + 16 < hi) lanes.prefetch(v + 16);
+          for (std::uint32_t v = lo; v < hi; ++v)
             for (std::size_t k = first; k < last; ++k)
               batch_slots[(k - first) / kBasesPerChunk].sum[v] +=
                   static_cast<double>(lanes.distance(v, static_cast<unsigned>(k - first))) *
                   result.base_areas[active[k]];
-          }
           return;
         }
-        use_sweeps.store(false, std::memory_order_relaxed);
+        for (std::size_t k = first; k < last; ++k) {  // base order within each chunk
+          ChunkSums& s = batch_slots[(k - first) / kBasesPerChunk];
+          const double a = result.base_areas[active[k]];
+          const std::uint32_t comp = ordered_component[sources[k - first]];
+          const auto lane = static_cast<unsigned>(k - first);
+          touch(s, comp);
+          for (std::uint32_t v = begin[comp]; v < begin[comp + 1]; ++v)
+            s.sum[v] += static_cast<double>(lanes.distance(v, lane)) * a;
+        }
+        return;
       }
+      use_sweeps.store(false, std::memory_order_relaxed);
     }
     Dijkstra& search = searches.local();
     for (std::size_t k = first; k < last; ++k) {
@@ -255,16 +246,10 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   };
   for (std::size_t first = 0; first < batches; first += group) {
     const std::size_t last = std::min(batches, first + group);
-    // Large graphs: batches in pairs, the second of a pair reusing the
-    // first's renamed graph when both take ordered sweeps (its bases come
-    // next in selection order, so lie close by).
-    const std::size_t step = small ? 1 : 2;
-    tbb::parallel_for(first, last, step, [&](std::size_t b) {
-      compute_batch(b, slots.data() + (b - first) * kChunksPerBatch, OrderedSweepDistances::Renaming::fresh);
-      if (step == 2 && b + 1 < last)
-        compute_batch(b + 1, slots.data() + (b + 1 - first) * kChunksPerBatch,
-                      OrderedSweepDistances::Renaming::reuse_last);
-    }, tbb::simple_partitioner{});  // one task per batch or pair: a few ms each, evenly shared
+    tbb::parallel_for(
+        first, last, std::size_t{1},
+        [&](std::size_t b) { compute_batch(b, slots.data() + (b - first) * kChunksPerBatch); },
+        tbb::simple_partitioner{});  // one task per batch: a few ms or more each, evenly shared
     merge(first, last);
   }
   result.mu.resize(n);

@@ -33,10 +33,10 @@ struct MuResult {
 /// Computes mu and mu_n on every vertex of `mesh` (section 3 and 4.1):
 /// bases from a radius-limited search (select_bases), then the graph
 /// distances from every base of positive area over mesh edges plus
-/// `extra_edges` (the short-cut edges of mesh/shortcut.h, or none): on graphs
-/// of up to 65,536 vertices 16 bases at a time by SweepDistances, on larger
-/// ones by OrderedSweepDistances (both on CPUs with AVX2 or AVX-512), falling
-/// back to one Dijkstra per base where that is cheaper; the distances are
+/// `extra_edges` (the short-cut edges of mesh/shortcut.h, or none): 16
+/// bases at a time by SweepDistances (on CPUs with AVX2 or AVX-512; pulling
+/// on graphs of up to 65,536 vertices, pushing beyond), falling back to one
+/// Dijkstra per base where that is cheaper; the distances are
 /// exact either way, so the result does not depend on which was used. Each connected
 /// component (connected_components) is treated as its own surface: its own
 /// r, mu summed over the bases in it, mu_n with its own min and max; a component whose max mu is 0 (one vertex,
@@ -44,12 +44,10 @@ struct MuResult {
 ///
 /// Runs the per-base searches in parallel with oneTBB; the result is the same
 /// bit for bit for any thread count. The searches run on a renamed copy of
-/// the graph (permute_graph; distance_order on graphs of up to 65,536
-/// vertices where sweeps run, locality_order beyond; docs/geodesic.md);
-/// this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
+/// the graph (permute_graph; distance_order where sweeps run, else
+/// locality_order; docs/geodesic.md); this overload frees the original first. Memory: the graph, ~(5 p + 16 p)
 /// bytes per vertex for p threads (+8 p after a 64-bit label fallback; +65 p
-/// with sweeps; +~100 p bytes per vertex and +8 p per arc with ordered
-/// sweeps), the partial sums (16 bytes per vertex per batch in flight: on
+/// with sweeps), the partial sums (16 bytes per vertex per batch in flight: on
 /// graphs up to 65,536 vertices every batch at once, at most 64 MB), and the
 /// result.
 /// Throws InputError if the mesh has no vertex or no triangle, an index or

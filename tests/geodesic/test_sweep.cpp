@@ -1,7 +1,7 @@
-// SweepDistances (16 sources at once, pulling or pushing labels) and
-// OrderedSweepDistances give exactly the distances of the binary-heap
-// Dijkstra, give up beyond their budget or near 32-bit overflow, and
-// compute_mu sums the same bits whichever search it used.
+// SweepDistances (16 sources at once, pulling or pushing labels) gives
+// exactly the distances of the binary-heap Dijkstra and gives up beyond its
+// budget or near 32-bit overflow; distance_order is what it claims and cuts
+// the sweeps' work; compute_mu sums the same bits whichever search it used.
 
 #include <gtest/gtest.h>
 
@@ -101,8 +101,7 @@ void expect_exact(const GeodesicGraph& g, const Lanes& lanes, const std::vector<
 TEST(Sweep, PushingEqualsHeapDijkstraInEveryLane) {
   const GeodesicGraph g = three_components();
   const auto n = static_cast<std::uint32_t>(g.vertex_count());
-  const std::uint32_t longest = *std::max_element(g.lengths.begin(), g.lengths.end());
-  SweepDistances push(g, longest, SweepDistances::Relaxation::push, nullptr);
+  SweepDistances push(g, SweepDistances::Relaxation::push);
   SweepDistances pull(g);
   const std::vector<std::uint32_t> sources{0, 5, 17, 100, 300, 641, 642, 700, 800, 810, 811, 900, 901, 902, 903, n - 1};
   ASSERT_TRUE(push.run(sources, 0, n, std::uint64_t{1000} * n));
@@ -122,10 +121,10 @@ std::pair<std::uint32_t, std::uint32_t> component_range(const GeodesicGraph& g, 
   return {begin, end};
 }
 
-TEST(OrderedSweep, EqualsHeapDijkstraOnEachComponent) {
+TEST(Sweep, PushingEqualsHeapDijkstraOnEachComponent) {
   const GeodesicGraph g = three_components();
-  OrderedSweepDistances sweep(g);
-  // One object, run on each component in turn (the renamed copy is rebuilt).
+  SweepDistances sweep(g, SweepDistances::Relaxation::push);
+  // One object, run on each component in turn.
   for (std::uint32_t c : {1u, 0u, 2u, 0u}) {
     const auto [begin, end] = component_range(g, c);
     const std::uint32_t size = end - begin;
@@ -134,27 +133,21 @@ TEST(OrderedSweep, EqualsHeapDijkstraOnEachComponent) {
     EXPECT_GT(sweep.work(), 0u);
     expect_exact(g, sweep, sources, begin, end);
   }
-  // Keeping the last renaming (component 0, ordered from its middle vertex)
-  // for other sources is still exact; on another range it renames afresh.
-  for (std::uint32_t c : {0u, 2u}) {
-    const auto [begin, end] = component_range(g, c);
-    const std::vector<std::uint32_t> sources{end - 2, begin + 1, begin + (end - begin) / 5};
-    ASSERT_TRUE(sweep.run(sources, begin, end, std::uint64_t{1000} * (end - begin),
-                          OrderedSweepDistances::Renaming::reuse_last))
-        << "component " << c;
-    expect_exact(g, sweep, sources, begin, end);
-  }
 }
 
-TEST(OrderedSweep, DistanceOrderUndoesTheZigzagAndTheBudgetStillHolds) {
+TEST(DistanceOrder, UndoesTheZigzagAndTheBudgetStillHolds) {
   const std::uint32_t n = 2000;
-  const GeodesicGraph g = zigzag(n);
-  const std::vector<std::uint32_t> sources{1, 100, 1500};
-  SweepDistances plain(g);
-  EXPECT_FALSE(plain.run(sources, 0, n, 20 * n));
-  // In the order of distance from vertex 1 the path runs straight: a few
-  // pushes per vertex instead of hundreds of passes.
-  OrderedSweepDistances ordered(g);
+  const GeodesicGraph g0 = zigzag(n);
+  const std::vector<std::uint32_t> sources0{1, 100, 1500};
+  SweepDistances plain(g0);
+  EXPECT_FALSE(plain.run(sources0, 0, n, 20 * n));
+  // In distance order the path runs straight: a few pushes per vertex
+  // instead of hundreds of passes.
+  const std::vector<std::uint32_t> new_id = distance_order(g0, connected_components(g0));
+  const GeodesicGraph g = permute_graph(g0, new_id);
+  std::vector<std::uint32_t> sources;
+  for (std::uint32_t s : sources0) sources.push_back(new_id[s]);
+  SweepDistances ordered(g, SweepDistances::Relaxation::push);
   ASSERT_TRUE(ordered.run(sources, 0, n, 20 * n));
   EXPECT_LT(ordered.work(), 10u * n);
   expect_exact(g, ordered, sources, 0, n);
@@ -306,8 +299,8 @@ TEST(Sweep, MuOfSweptBatchesIsTheDocumentedSum) {
 }
 
 TEST(Sweep, MuOfALargeGraphIsTheDocumentedSum) {
-  // Beyond 65,536 vertices mu uses OrderedSweepDistances (where the CPU has
-  // AVX2 or AVX-512) for batches within one component, Dijkstra for the rest.
+  // Beyond 65,536 vertices mu pushes (where the CPU has AVX2 or AVX-512),
+  // summing one component's batches vertex by vertex.
   const TriMesh m = geotest::joined(make_torus(1.0, 0.3, 300, 230), make_icosphere(2));
   const GeodesicGraph g0 = build_geodesic_graph(m, {});
   const GeodesicGraph g = permute_graph(g0, locality_order(g0));
