@@ -56,9 +56,10 @@ SweepDistances::SweepDistances(const GeodesicGraph& graph, Relaxation relaxation
       relaxation_(relaxation),
       isa_(cpu_isa()),
       keep_going_(keep_going),
-      usable_(longest_length(graph) < (std::uint32_t{1} << 31)),
       longest_(longest_length(graph)),
+      usable_(longest_ < (std::uint32_t{1} << 31)),
       stale_(graph.vertex_count(), 0) {
+  static_assert(sizeof(Row) == sweep_kernels::kRowBytes && alignof(Row) == sweep_kernels::kRowBytes);
   reserve_huge(rows_, graph.vertex_count());
   rows_.resize(graph.vertex_count());
 }

@@ -81,9 +81,9 @@ private:
   Relaxation relaxation_ = Relaxation::pull;
   CpuIsa isa_ = CpuIsa::baseline;  // the kernel's instruction set, chosen at construction
   const std::atomic<bool>* keep_going_ = nullptr;
-  bool usable_ = false;      // every length < 2^31, so label + length never wraps
-  std::uint32_t longest_ = 0;
-  struct alignas(64) Row {  // sweep_kernels::kRowBytes
+  std::uint32_t longest_ = 0;  // the longest arc
+  bool usable_ = false;        // every length < 2^31, so label + length never wraps
+  struct alignas(64) Row {  // sweep_kernels::kRowBytes: the kernels load rows aligned
     std::uint32_t label[kLanes];
   };
   std::vector<Row> rows_;  // one cache line of labels per vertex
