@@ -35,7 +35,7 @@ constexpr std::uint32_t kSweepBudget = 30;
 constexpr std::uint32_t kPushSweepBudget = 20;
 
 // One chunk's partial sums: dense values over the components its bases lie
-// in (each component is one contiguous range of the locality-ordered graph),
+// in (each component is one contiguous range of the renamed graph),
 // so merging and resetting cost what the searches reached, not V.
 struct ChunkSums {
   std::vector<double> sum;
