@@ -44,6 +44,9 @@ struct MatchScratch::Impl {
   struct Side {
     std::vector<std::uint8_t> state;
     std::vector<std::uint32_t> pair_of;
+    // MPAIR element of the nearest matched ancestor (k_none: none), set on
+    // entering NLIST; rule 1 compares these.
+    std::vector<std::uint32_t> anchor;
     // MLIST as a singly linked list in `pool` (labels are appended in
     // increasing order, so each list is sorted); count and hash pre-check.
     std::vector<std::uint32_t> ml_head, ml_tail, ml_count;
@@ -54,6 +57,7 @@ struct MatchScratch::Impl {
     void reset(std::uint32_t n) {
       state.assign(n, k_outside);
       pair_of.assign(n, k_none);
+      anchor.assign(n, k_none);
       ml_head.assign(n, k_none);
       ml_tail.assign(n, k_none);
       ml_count.assign(n, 0);
@@ -72,11 +76,11 @@ struct MatchScratch::Impl {
   Side side[2];
   std::vector<std::uint32_t> pool_label, pool_next;
   std::vector<HeapEntry> heap;
-  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t> queue, walk;
   // MPAIR: pair k holds side-0 nodes pair_nodes[pair_off[k] .. pair_mid[k])
   // and side-1 nodes pair_nodes[pair_mid[k] .. pair_off[k + 1]).
   std::vector<std::uint32_t> pair_nodes, pair_off, pair_mid;
-  std::vector<std::uint32_t> cand, cur_set, best_set, group;
+  std::vector<std::uint32_t> cand, rule1_only, cur_set, best_set, group;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> common;  // (common neighbour, candidate index)
   // Matched neighbours per MPAIR label (MatchOptions::matched_adjacency).
   std::vector<std::pair<std::uint32_t, Attribute>> matched_m, matched_n;
@@ -114,6 +118,8 @@ public:
         sets_(o.boundary_sets),
         matched_adj_(o.matched_adjacency),
         max_exh_(o.max_exhaustive_set),
+        label_rule_(o.label_rule),
+        unpack_removed_(o.unpack_removed),
         sc_(sc),
         st_(stats) {}
 
@@ -128,7 +134,7 @@ public:
 
     // Step 1: the coarsest R-nodes of both MRGs.
     for (std::uint32_t t = 0; t < 2; ++t)
-      for (std::uint32_t i = g_[t]->level_begin(0); i < g_[t]->level_end(0); ++i) enter(t, i);
+      for (std::uint32_t i = g_[t]->level_begin(0); i < g_[t]->level_end(0); ++i) enter(t, i, k_none);
 
     double total = 0;
     while (!sc_.heap.empty()) {
@@ -149,9 +155,10 @@ private:
     return 0.5 * (self_sim(x) + self_sim(y)) - attribute_sim(x, y, w_);
   }
 
-  void enter(std::uint32_t t, std::uint32_t i) {
+  void enter(std::uint32_t t, std::uint32_t i, std::uint32_t anchor) {
     const PreparedMrg& g = *g_[t];
     sc_.side[t].state[i] = k_in_nlist;
+    sc_.side[t].anchor[i] = anchor;
     sc_.heap.push_back({self_sim(g.attr(i)), g.attr(i).a, g.level(i), g.range(i), t, i});
     std::push_heap(sc_.heap.begin(), sc_.heap.end(), selected_after);
   }
@@ -168,6 +175,7 @@ private:
   void append_label(std::uint32_t t, std::uint32_t i, std::uint32_t label) {
     auto& sd = sc_.side[t];
     if (sd.state[i] == k_matched || sd.state[i] == k_removed) return;  // never compared again
+    if (label_rule_ == LabelRule::in_nlist && sd.state[i] != k_in_nlist) return;
     const auto slot = static_cast<std::uint32_t>(sc_.pool_label.size());
     sc_.pool_label.push_back(label);
     sc_.pool_next.push_back(k_none);
@@ -185,6 +193,8 @@ private:
   // R-edges in the direction of monotonic increase and of monotonic decrease
   // of the mu_n-range, through any node, to every node of that level reached.
   void propagate(std::uint32_t t, const std::uint32_t* seeds, std::size_t count, std::uint32_t label) {
+    if (label_rule_ == LabelRule::none) return;
+    const bool one_step = label_rule_ == LabelRule::one_step;
     const PreparedMrg& g = *g_[t];
     auto& sd = sc_.side[t];
     const std::uint32_t now = sd.next_stamp();
@@ -197,7 +207,7 @@ private:
           if (sd.stamp[y] == now) continue;
           sd.stamp[y] = now;
           append_label(t, y, label);
-          sc_.queue.push_back(y);
+          if (!one_step) sc_.queue.push_back(y);
         }
       }
     }
@@ -271,8 +281,29 @@ private:
     return v;
   }
 
-  double mat(const Attribute& am, const AdjSums& adj_m, const Attribute& an, const AdjSums& adj_n) const {
-    double v = -loss(am, an);
+  // sim(m, set) of section 5.4 for node m of side s and nodes `set` of side
+  // o; with area bins (Mrg::area_bins) the area term is the sum over bins of
+  // the smaller share, so that only area of like kind counts as matched.
+  double pair_sim(std::uint32_t s, std::uint32_t m, const std::uint32_t* set, std::size_t count) const {
+    const PreparedMrg& gs = *g_[s];
+    const PreparedMrg& go = *g_[1 - s];
+    Attribute sum;
+    for (std::size_t k = 0; k < count; ++k) sum += go.attr(set[k]);
+    const std::uint32_t nb = gs.bin_count();
+    if (nb == 0 || go.bin_count() != nb) return attribute_sim(gs.attr(m), sum, w_);
+    const auto bm = gs.bins(m);
+    double a = 0;
+    for (std::uint32_t b = 0; b < nb; ++b) {
+      double y = 0;
+      for (std::size_t k = 0; k < count; ++k) y += go.bins(set[k])[b];
+      a += std::min(bm[b], y);
+    }
+    return w_ * a + (1 - w_) * std::min(gs.attr(m).l, sum.l);
+  }
+
+  double mat(const Attribute& am, const AdjSums& adj_m, const Attribute& an, const AdjSums& adj_n,
+             double pair) const {
+    double v = -(0.5 * (self_sim(am) + self_sim(an)) - pair);
     for (std::size_t k = 0; k < adj_slot_count; ++k) v -= loss(adj_m[k], adj_n[k]);
     return v;
   }
@@ -301,7 +332,7 @@ private:
     auto* matched = matched_adj_ ? &sc_.matched_n : nullptr;
     const AdjSums adj_set = adj_sums(o, sc_.cur_set.data(), sc_.cur_set.size(), matched);
     ++st_.sets_tried;
-    double v = mat(am, adj_m, sum, adj_set);
+    double v = mat(am, adj_m, sum, adj_set, pair_sim(1 - o, m_, sc_.cur_set.data(), sc_.cur_set.size()));
     if (matched) v -= matched_loss(sc_.matched_m, *matched);
     consider(v, sc_.cur_set);
   }
@@ -348,34 +379,61 @@ private:
     }
   }
 
+  // Candidates of m (5.2) into sc_.cand, increasing id: nodes of the other
+  // side in NLIST with m's level and range whose nearest matched ancestor lies
+  // in the MPAIR element of m's (rule 1; without unpack_removed that ancestor
+  // is the parent), and with m's MLIST (rule 2, as options.label_rule reads it).
+  void find_candidates(std::uint32_t s, std::uint32_t m) {
+    const std::uint32_t o = 1 - s;
+    const PreparedMrg& gs = *g_[s];
+    const PreparedMrg& go = *g_[o];
+    const std::uint32_t level = gs.level(m), range = gs.range(m);
+    const auto& so = sc_.side[o];
+    // Walk down from the anchor's nodes (or the other MRG's roots) through
+    // removed nodes, which unpacked without a match, to m's level.
+    sc_.walk.clear();
+    const std::uint32_t p = sc_.side[s].anchor[m];
+    if (p == k_none) {
+      for (std::uint32_t c = go.level_begin(0); c < go.level_end(0); ++c) sc_.walk.push_back(c);
+    } else {
+      const std::uint32_t b = o == 0 ? sc_.pair_off[p] : sc_.pair_mid[p];
+      const std::uint32_t e = o == 0 ? sc_.pair_mid[p] : sc_.pair_off[p + 1];
+      for (std::uint32_t k = b; k < e; ++k)
+        for (std::uint32_t c : go.children(sc_.pair_nodes[k])) sc_.walk.push_back(c);
+    }
+    sc_.cand.clear();
+    sc_.rule1_only.clear();  // candidates by rule 1 alone, for LabelRule::prefer
+    while (!sc_.walk.empty()) {
+      const std::uint32_t c = sc_.walk.back();
+      sc_.walk.pop_back();
+      if (go.level(c) < level) {
+        if (so.state[c] == k_removed)
+          for (std::uint32_t x : go.children(c)) sc_.walk.push_back(x);
+        continue;
+      }
+      if (go.range(c) != range || so.state[c] != k_in_nlist || so.anchor[c] != p) continue;
+      if (label_rule_ == LabelRule::none || mlist_equal(s, m, o, c))
+        sc_.cand.push_back(c);
+      else if (label_rule_ == LabelRule::prefer)
+        sc_.rule1_only.push_back(c);
+    }
+    if (sc_.cand.empty()) sc_.cand.swap(sc_.rule1_only);
+    std::sort(sc_.cand.begin(), sc_.cand.end());
+  }
+
   // Steps 2 and 3 for the selected node m of side s; returns the sim added
   // to SIM, or -1 when m had no candidate and was removed.
   double select(std::uint32_t s, std::uint32_t m, std::vector<MatchedPair>* pairs) {
     const std::uint32_t o = 1 - s;
     const PreparedMrg& gs = *g_[s];
     const PreparedMrg& go = *g_[o];
-    const std::uint32_t range = gs.range(m);
-
-    // Candidates (5.2): same level and range, parent matched to m's parent,
-    // equal MLIST, in NLIST.
-    sc_.cand.clear();
-    auto test = [&](std::uint32_t c) {
-      if (go.range(c) == range && sc_.side[o].state[c] == k_in_nlist && mlist_equal(s, m, o, c))
-        sc_.cand.push_back(c);
-    };
-    if (gs.level(m) == 0) {
-      for (std::uint32_t c = go.level_begin(0); c < go.level_end(0); ++c) test(c);
-    } else {
-      const std::uint32_t p = sc_.side[s].pair_of[gs.parent(m)];
-      const std::uint32_t b = o == 0 ? sc_.pair_off[p] : sc_.pair_mid[p];
-      const std::uint32_t e = o == 0 ? sc_.pair_mid[p] : sc_.pair_off[p + 1];
-      for (std::uint32_t k = b; k < e; ++k)
-        for (std::uint32_t c : go.children(sc_.pair_nodes[k])) test(c);
-      if (e - b > 1) std::sort(sc_.cand.begin(), sc_.cand.end());
-    }
+    find_candidates(s, m);
+    m_ = m;
     if (sc_.cand.empty()) {
       sc_.side[s].state[m] = k_removed;
       ++st_.removed;
+      if (unpack_removed_)
+        for (std::uint32_t c : gs.children(m)) enter(s, c, sc_.side[s].anchor[m]);
       return -1;
     }
 
@@ -387,7 +445,7 @@ private:
       sc_.cur_set.assign(1, c);
       ++st_.singles_tried;
       auto* matched = matched_adj_ ? &sc_.matched_n : nullptr;
-      double v = mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1, matched));
+      double v = mat(am, adj_m, go.attr(c), adj_sums(o, &c, 1, matched), pair_sim(s, m, &c, 1));
       if (matched) v -= matched_loss(sc_.matched_m, *matched);
       consider(v, sc_.cur_set);
     }
@@ -395,9 +453,7 @@ private:
 
     // Step 3: into MPAIR, label propagation, children into NLIST.
     const auto label = static_cast<std::uint32_t>(sc_.pair_off.size() - 1);
-    Attribute set_attr;
-    for (std::uint32_t c : sc_.best_set) set_attr += go.attr(c);
-    const double sim = attribute_sim(am, set_attr, w_);
+    const double sim = pair_sim(s, m, sc_.best_set.data(), sc_.best_set.size());
     if (s == 0) {
       sc_.pair_nodes.push_back(m);
       sc_.pair_mid.push_back(static_cast<std::uint32_t>(sc_.pair_nodes.size()));
@@ -416,9 +472,9 @@ private:
     }
     propagate(s, &m, 1, label);
     propagate(o, sc_.best_set.data(), sc_.best_set.size(), label);
-    for (std::uint32_t c : gs.children(m)) enter(s, c);
+    for (std::uint32_t c : gs.children(m)) enter(s, c, label);
     for (std::uint32_t n : sc_.best_set)
-      for (std::uint32_t c : go.children(n)) enter(o, c);
+      for (std::uint32_t c : go.children(n)) enter(o, c, label);
     ++st_.matches;
     if (sc_.best_set.size() > 1) ++st_.set_matches;
 
@@ -440,9 +496,12 @@ private:
   bool sets_;
   bool matched_adj_;
   std::uint32_t max_exh_;
+  LabelRule label_rule_;
+  bool unpack_removed_;
   MatchScratch::Impl& sc_;
   MatchStats& st_;
   double best_mat_ = 0;
+  std::uint32_t m_ = 0;  // the node being matched (for try_set)
   std::size_t best_set_size_ = 0;
 };
 

@@ -11,6 +11,25 @@
 
 namespace topomatch {
 
+/// How far the matching label of rule 2 (section 5.2) travels and where it is
+/// kept; the paper says only "in the direction of a monotonic increase or
+/// decrease" (docs/matching.md section 3).
+enum class LabelRule : std::uint8_t {
+  /// Along every strictly monotone same-level path, stored on every node not
+  /// yet matched or removed, in NLIST or not (the widest reading).
+  every_path = 0,
+  /// Along every strictly monotone path, stored only on nodes in NLIST at the
+  /// time of the match.
+  in_nlist = 1,
+  /// To the direct same-level neighbours of the matched nodes only.
+  one_step = 2,
+  /// Labels as every_path, but a preference, not a veto: when no candidate
+  /// has m's MLIST, the candidates of rule 1 alone are taken.
+  prefer = 3,
+  /// No MLIST rule (rule 1 alone).
+  none = 4,
+};
+
 struct MatchOptions {
   /// Weight of a(m) against l(m) in sim (section 5.4); the paper uses 0.5. In [0, 1].
   double w = 0.5;
@@ -29,6 +48,14 @@ struct MatchOptions {
   /// made next to it (left/right decided once, not anew at every level).
   /// Off reproduces section 5.3, whose adj() sees only nodes in NLIST.
   bool matched_adjacency = false;
+  /// Rule 2's reading (see LabelRule); every_path is this implementation's
+  /// reading of the paper.
+  LabelRule label_rule = LabelRule::every_path;
+  /// Not in the paper (docs/matching.md): a node removed without a candidate
+  /// still unpacks, and rule 1's "parents matched" becomes "nearest matched
+  /// ancestors in one MPAIR element", so one missing match at a coarse level
+  /// does not lose the whole subtree below it. Off is section 5.3's removal.
+  bool unpack_removed = false;
 };
 
 /// One element of MPAIR: one node on one side and one or more on the other

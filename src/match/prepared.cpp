@@ -70,6 +70,12 @@ PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) {
   range_.resize(n);
   parent_.resize(n);
   attr_.resize(n);
+  if (mrg.area_bin_count > 64) fail(what, fmt::format("{} area bins, more than 64", mrg.area_bin_count));
+  if (mrg.area_bins.size() != std::size_t{n} * mrg.area_bin_count) fail(what, "area bins do not match the nodes");
+  bin_count_ = mrg.area_bin_count;
+  bins_ = mrg.area_bins;
+  for (double b : bins_)
+    if (!(b >= 0) || !std::isfinite(b)) fail(what, "an area bin is negative or not finite");
   for (std::uint32_t l = 0; l < rnum_; ++l) {
     for (std::uint32_t i = level_offsets_[l]; i < level_offsets_[l + 1]; ++i) {
       const RNode& node = mrg.nodes[i];
@@ -159,6 +165,7 @@ PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) {
     content_.push_back((std::uint64_t{level_[i]} << 32) | range_[i]);
     content_.push_back(std::bit_cast<std::uint64_t>(attr_[i].a));
     content_.push_back(std::bit_cast<std::uint64_t>(attr_[i].l));
+    for (double b : bins(i)) content_.push_back(std::bit_cast<std::uint64_t>(b));
     content_.push_back(parent_[i]);
   }
   content_.push_back(all_entries.size());

@@ -49,6 +49,9 @@ public:
   std::uint32_t level(std::uint32_t i) const { return level_[i]; }
   std::uint32_t range(std::uint32_t i) const { return range_[i]; }
   const Attribute& attr(std::uint32_t i) const { return attr_[i]; }
+  /// Bins of a(i) (Mrg::area_bins), bin_count() values; empty span when the MRG has none.
+  std::uint32_t bin_count() const { return bin_count_; }
+  std::span<const double> bins(std::uint32_t i) const { return {bins_.data() + std::size_t{i} * bin_count_, bin_count_}; }
   /// Parent id, or `none` at level 0.
   std::uint32_t parent(std::uint32_t i) const { return parent_[i]; }
 
@@ -80,6 +83,8 @@ private:
   std::vector<std::uint32_t> level_offsets_;
   std::vector<std::uint32_t> level_, range_, parent_;
   std::vector<Attribute> attr_;
+  std::uint32_t bin_count_ = 0;
+  std::vector<double> bins_;
   std::vector<std::uint32_t> child_off_, child_;
   std::vector<std::uint32_t> up_off_, up_, down_off_, down_;
   std::vector<std::uint32_t> adj_off_, adj_;

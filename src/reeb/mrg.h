@@ -111,6 +111,13 @@ struct Mrg {
   std::vector<std::uint32_t> part_offsets;
   std::vector<std::uint32_t> part_triangles;
 
+  /// Optional split of each node's a(m) into area_bin_count bins of a
+  /// per-surface quantity (section 7: further attributes): node i's bins are
+  /// area_bins[i * area_bin_count ...], non-negative, summing to nodes[i].attr.a.
+  /// Empty (count 0) when not built.
+  std::uint32_t area_bin_count = 0;
+  std::vector<double> area_bins;
+
   std::uint32_t rnum() const { return params.rnum; }
   std::size_t node_count() const { return nodes.size(); }
   const RNode& node(NodeId id) const { return nodes[id.index()]; }
