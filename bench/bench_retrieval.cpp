@@ -8,7 +8,8 @@
 //     DIR   meshes (*.off, *.off.gz, ...; model name = file name up to the first '.'),
 //           default ../shared/data/watertight-train; CLA default DIR/classes.cla
 //     --matched-adjacency  --labels every_path|in_nlist|one_step|prefer|none
-//     --unpack-removed  -w W  --no-boundary-sets
+//     --unpack-removed  -w W  --no-boundary-sets   (matching)
+//     --rnum R  --area-bins B                       (MRG construction; other caches per setting)
 //   TOPOMATCH_MRG_CACHE=folder   load/save the built MRGs there (<name>.tmrg)
 
 #include <fmt/format.h>
@@ -29,8 +30,6 @@
 #include "common/error.h"
 #include "db/eval.h"
 #include "match/match.h"
-#include "mesh/mesh.h"
-#include "reeb/build.h"
 #include "reeb/mrg_io.h"
 #include "reeb/pipeline.h"
 
@@ -51,72 +50,12 @@ bool is_mesh(const fs::path& p) {
   return false;
 }
 
-// Mean curvature magnitude per vertex (cotangent Laplacian), times the radius
-// of the sphere of the mesh's area, so that a sphere has 1 everywhere.
-std::vector<double> scaled_mean_curvature(const TriMesh& mesh) {
-  const std::size_t n = mesh.vertex_count();
-  std::vector<Vec3> lap(n, Vec3{0, 0, 0});
-  std::vector<double> area(n, 0.0);
-  double total = 0;
-  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    const double at = triangle_area(mesh, t);
-    total += at;
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t i = tri[k], j = tri[(k + 1) % 3], o = tri[(k + 2) % 3];
-      area[i] += at / 3;
-      const Vec3 a = mesh.positions[i] - mesh.positions[o], b = mesh.positions[j] - mesh.positions[o];
-      const double c = norm(cross(a, b));
-      const double cot = c > 0 ? dot(a, b) / c : 0;
-      const Vec3 d = mesh.positions[j] - mesh.positions[i];
-      lap[i] = lap[i] + d * (0.5 * cot);
-      lap[j] = lap[j] - d * (0.5 * cot);
-    }
-  }
-  const double radius = std::sqrt(total / (4 * 3.141592653589793));
-  std::vector<double> h(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) h[i] = area[i] > 0 ? norm(lap[i]) / (2 * area[i]) * radius : 0;
-  return h;
-}
-
-int bin_of(double h, int bins) {
-  // log2 bins: h < 0.5, [0.5, 1), [1, 2), ... the last open-ended.
-  if (!(h > 0)) return 0;
-  const int b = static_cast<int>(std::floor(std::log2(h) + 2));
-  return std::clamp(b, 0, bins - 1);
-}
-
-// Fills mrg.area_bins from the mesh the MRG was built on (PipelineResult).
-void add_curvature_bins(Mrg& mrg, const TriMesh& mesh, int bins) {
-  const std::vector<double> h = scaled_mean_curvature(mesh);
-  const std::uint32_t rnum = mrg.rnum();
-  const SubdividedMesh sub = subdivide_at_ranges(mesh, mrg.vertex_mu_n, 1u << (rnum - 1));
-  const std::vector<NodeId> node_of = subdivided_triangle_nodes(mrg, sub);
-  std::vector<double> acc(mrg.node_count() * bins, 0.0);
-  for (std::size_t t = 0; t < sub.mesh.triangle_count(); ++t) {
-    const auto& tri = mesh.triangles[sub.triangle_origin[t]];
-    const int b = bin_of((h[tri[0]] + h[tri[1]] + h[tri[2]]) / 3, bins);
-    acc[node_of[t].index() * bins + b] += triangle_area(sub.mesh, t);
-  }
-  // Finest nodes: shares of a(m); coarser: sums of children (equation 2).
-  for (std::uint32_t i = mrg.level_begin(rnum - 1); i < mrg.level_end(rnum - 1); ++i) {
-    double sum = 0;
-    for (int b = 0; b < bins; ++b) sum += acc[i * bins + b];
-    for (int b = 0; b < bins; ++b) acc[i * bins + b] = sum > 0 ? acc[i * bins + b] / sum * mrg.nodes[i].attr.a : 0;
-  }
-  for (std::uint32_t lv = rnum - 1; lv > 0; --lv)
-    for (std::uint32_t i = mrg.level_begin(lv); i < mrg.level_end(lv); ++i)
-      for (int b = 0; b < bins; ++b) acc[mrg.nodes[i].parent.index() * bins + b] += acc[i * bins + b];
-  mrg.area_bin_count = static_cast<std::uint32_t>(bins);
-  mrg.area_bins = std::move(acc);
-}
-
 struct Collection {
   std::vector<std::string> names;
   std::vector<Mrg> mrgs;
 };
 
-Collection load_collection(const fs::path& dir, PipelineOptions opt, int bins) {
+Collection load_collection(const fs::path& dir, const PipelineOptions& opt) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
     if (is_mesh(e.path())) files.push_back(e.path());
@@ -129,29 +68,12 @@ Collection load_collection(const fs::path& dir, PipelineOptions opt, int bins) {
   for (const auto& f : files) out.names.push_back(model_name_of(f));
   tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
     const fs::path cached = cache.empty() ? fs::path() : cache / (out.names[i] + ".tmrg");
-    const fs::path cached_bins = cache.empty() ? fs::path() : cache / fmt::format("{}.bins{}", out.names[i], bins);
-    if (!cached.empty() && fs::exists(cached) && (bins == 0 || fs::exists(cached_bins))) {
+    if (!cached.empty() && fs::exists(cached)) {
       out.mrgs[i] = load_mrg(cached);
-      if (bins > 0) {
-        std::ifstream in(cached_bins, std::ios::binary);
-        out.mrgs[i].area_bins.resize(out.mrgs[i].node_count() * bins);
-        in.read(reinterpret_cast<char*>(out.mrgs[i].area_bins.data()), out.mrgs[i].area_bins.size() * sizeof(double));
-        out.mrgs[i].area_bin_count = bins;
-      }
       return;
     }
-    PipelineOptions o = opt;
-    o.keep_parts = bins > 0;
-    PipelineResult r = build_mrg_from_file(files[i], o);
-    if (bins > 0) add_curvature_bins(r.mrg, r.mesh, bins);
-    out.mrgs[i] = std::move(r.mrg);
-    if (!cached.empty()) {
-      save_mrg(cached, out.mrgs[i], false);
-      if (bins > 0) {
-        std::ofstream of(cached_bins, std::ios::binary);
-        of.write(reinterpret_cast<const char*>(out.mrgs[i].area_bins.data()), out.mrgs[i].area_bins.size() * sizeof(double));
-      }
-    }
+    out.mrgs[i] = build_mrg_from_file(files[i], opt).mrg;
+    if (!cached.empty()) save_mrg(cached, out.mrgs[i], false);
   });
   return out;
 }
@@ -182,7 +104,6 @@ LabelRule parse_label_rule(const std::string& s) {
 struct Args {
   MatchOptions options;
   PipelineOptions pipeline;
-  int bins = 0;
   fs::path dir = fs::path(TOPOMATCH_SOURCE_DIR) / "../shared/data/watertight-train";
   fs::path cla;
   std::string label;
@@ -203,10 +124,10 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--no-boundary-sets") a.options.boundary_sets = false;
     else if (s == "--labels") a.options.label_rule = parse_label_rule(next());
     else if (s == "-w") a.options.w = std::stod(next());
-    else if (s == "--bins") a.bins = std::stoi(next());
+    else if (s == "--area-bins") a.pipeline.area_bins = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--rnum") a.pipeline.rnum = static_cast<std::uint32_t>(std::stoul(next()));
     else positional.push_back(s);
-    if (s.starts_with("-")) a.label += (a.label.empty() ? "" : " ") + s + (s == "--labels" || s == "-w" || s == "--rnum" || s == "--bins" ? " " + std::string(argv[i]) : "");
+    if (s.starts_with("-")) a.label += (a.label.empty() ? "" : " ") + s + (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" ? " " + std::string(argv[i]) : "");
   }
   if (!positional.empty()) a.dir = positional[0];
   a.cla = positional.size() > 1 ? fs::path(positional[1]) : a.dir / "classes.cla";
@@ -218,7 +139,7 @@ Args parse_args(int argc, char** argv) {
 
 int main(int argc, char** argv) try {
   const Args args = parse_args(argc, argv);
-  const Collection col = load_collection(args.dir, args.pipeline, args.bins);
+  const Collection col = load_collection(args.dir, args.pipeline);
   const Classification classes = read_cla(args.cla);
   std::map<std::string, std::size_t> class_of;
   for (std::size_t c = 0; c < classes.classes.size(); ++c)

@@ -68,6 +68,7 @@ DatabaseParams params_from_json(const nlohmann::json& j) {
   p.mrg.resample_factor = m.at("resample_factor").get<double>();
   p.mrg.shortcut_edges = m.at("shortcut_edges").get<bool>();
   p.mrg.denoise = m.value("denoise", 0.0);  // absent in databases written before the option existed
+  p.mrg.area_bins = m.value("area_bins", 0u);  // likewise
   const auto& d = j.at("d2");
   p.d2.pairs = d.at("pairs").get<std::uint32_t>();
   p.d2.bins = d.at("bins").get<std::uint32_t>();

@@ -70,9 +70,9 @@ PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) {
   range_.resize(n);
   parent_.resize(n);
   attr_.resize(n);
-  if (mrg.area_bin_count > 64) fail(what, fmt::format("{} area bins, more than 64", mrg.area_bin_count));
-  if (mrg.area_bins.size() != std::size_t{n} * mrg.area_bin_count) fail(what, "area bins do not match the nodes");
-  bin_count_ = mrg.area_bin_count;
+  if (mrg.params.area_bins > max_area_bins) fail(what, fmt::format("{} area bins, more than {}", mrg.params.area_bins, max_area_bins));
+  if (mrg.area_bins.size() != std::size_t{n} * mrg.params.area_bins) fail(what, "area bins do not match the nodes");
+  bin_count_ = mrg.params.area_bins;
   bins_ = mrg.area_bins;
   for (double b : bins_)
     if (!(b >= 0) || !std::isfinite(b)) fail(what, "an area bin is negative or not finite");

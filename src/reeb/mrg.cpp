@@ -34,6 +34,7 @@ public:
     check_edges();
     check_property3();
     check_attributes();
+    check_area_bins();
     check_parts();
   }
 
@@ -206,6 +207,22 @@ private:
       }
       if (std::abs(a - target) > sum_tolerance || std::abs(l - target) > sum_tolerance)
         fail("level {} attributes sum to ({}, {}), not 1/rnum", level, a, l);
+    }
+  }
+
+  void check_area_bins() {
+    const std::uint32_t nb = m_.params.area_bins;
+    if (nb > max_area_bins) fail("{} area bins, more than {}", nb, max_area_bins);
+    if (m_.area_bins.size() != m_.nodes.size() * nb)
+      fail("{} area bin values for {} nodes of {} bins", m_.area_bins.size(), m_.nodes.size(), nb);
+    for (std::size_t i = 0; i < m_.nodes.size() && nb > 0; ++i) {
+      double sum = 0;
+      for (std::uint32_t b = 0; b < nb; ++b) {
+        const double v = m_.area_bins[i * nb + b];
+        if (!finite_non_negative(v)) fail("node {} has an area bin that is negative or not finite", i);
+        sum += v;
+      }
+      if (std::abs(sum - m_.nodes[i].attr.a) > sum_tolerance) fail("the area bins of node {} do not sum to a", i);
     }
   }
 

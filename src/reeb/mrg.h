@@ -15,6 +15,9 @@ namespace topomatch {
 /// mu_n-ranges. Builders and readers reject larger rnum.
 inline constexpr std::uint32_t max_rnum = 20;
 
+/// Largest MrgParams::area_bins.
+inline constexpr std::uint32_t max_area_bins = 32;
+
 struct RNodeTag;
 /// Index of an R-node in Mrg::nodes.
 using NodeId = StrongId<RNodeTag>;
@@ -63,6 +66,10 @@ struct MrgParams {
   double resample_factor = 0.0;       ///< p = factor * r; recorded by the pipeline
   bool shortcut_edges = true;
   double denoise = 0.0;               ///< denoising scale / r before resampling; 0 = off (not in the paper)
+  /// Section 7 (further attributes, not in the paper's experiments): a(m)
+  /// split into this many bins of scaled mean curvature (reeb/area_bins.h,
+  /// Mrg::area_bins); 0 = off, at most max_area_bins.
+  std::uint32_t area_bins = 0;
   friend bool operator==(const MrgParams&, const MrgParams&) = default;
 };
 
@@ -111,11 +118,10 @@ struct Mrg {
   std::vector<std::uint32_t> part_offsets;
   std::vector<std::uint32_t> part_triangles;
 
-  /// Optional split of each node's a(m) into area_bin_count bins of a
-  /// per-surface quantity (section 7: further attributes): node i's bins are
-  /// area_bins[i * area_bin_count ...], non-negative, summing to nodes[i].attr.a.
-  /// Empty (count 0) when not built.
-  std::uint32_t area_bin_count = 0;
+  /// a(m) split by params.area_bins bins of a surface quantity (section 7,
+  /// reeb/area_bins.h): node i's bins are area_bins[i * params.area_bins ...],
+  /// finite, >= 0, summing to nodes[i].attr.a; coarser nodes' bins are the
+  /// sums of their children's (equation 2). Empty when params.area_bins is 0.
   std::vector<double> area_bins;
 
   std::uint32_t rnum() const { return params.rnum; }

@@ -19,7 +19,7 @@ namespace {
 
 constexpr std::uint32_t flag_parts = 1;
 constexpr std::string_view json_format_tag = "topomatch-mrg";
-constexpr std::uint32_t json_format_version = 2;  // 2 added params.denoise; 1 is still read (denoise 0)
+constexpr std::uint32_t json_format_version = 3;  // 2 added params.denoise, 3 params.area_bins and node bins
 
 std::uint32_t crc32_of(std::span<const std::byte> bytes) {
   uLong crc = crc32_z(0L, Z_NULL, 0);
@@ -242,7 +242,8 @@ nlohmann::ordered_json mrg_params_to_json(const MrgParams& p) {
           {"resample", p.resample},
           {"resample_factor", p.resample_factor},
           {"shortcut_edges", p.shortcut_edges},
-          {"denoise", p.denoise}};
+          {"denoise", p.denoise},
+          {"area_bins", p.area_bins}};
 }
 
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {
@@ -258,6 +259,7 @@ std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {
   w.f64(mrg.params.resample_factor);
   w.u8(mrg.params.shortcut_edges ? 1 : 0);
   w.f64(mrg.params.denoise);
+  w.u32(mrg.params.area_bins);
   const MeshStats& s = mrg.stats;
   for (std::uint64_t v : {s.vertices, s.triangles, s.vertices_resampled, s.dropped_triangles, s.welded_vertices,
                           s.shortcut_edges, s.base_vertices, s.components})
@@ -281,6 +283,7 @@ std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {
       w.u32(e.upper.value);
     }
   }
+  for (double v : mrg.area_bins) w.f64(v);
   if (parts) {
     w.count(mrg.vertex_mu_n.size());
     for (double v : mrg.vertex_mu_n) w.f64(v);
@@ -299,7 +302,7 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
   if (bytes.size() < mrg_magic.size() + 4 + 4) r.fail("truncated header");
   Reader head(bytes.subspan(mrg_magic.size()), what);
   const std::uint32_t version = head.u32("version");
-  if (version != mrg_format_version && version != 1)
+  if (version < 1 || version > mrg_format_version)
     r.fail(fmt::format("unsupported binary MRG version {} (this build reads 1 to {})", version, mrg_format_version));
   const std::size_t body = bytes.size() - 4;
   if (body < mrg_magic.size() + 8) r.fail("truncated header");
@@ -329,6 +332,11 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
     if (!(mrg.params.denoise >= 0) || !std::isfinite(mrg.params.denoise))
       in.fail(fmt::format("denoise {} is not finite and >= 0", mrg.params.denoise));
   }
+  if (version >= 3) {
+    mrg.params.area_bins = in.u32("area_bins");
+    if (mrg.params.area_bins > max_area_bins)
+      in.fail(fmt::format("area_bins {} not in [0, {}]", mrg.params.area_bins, max_area_bins));
+  }
   MeshStats& s = mrg.stats;
   for (std::uint64_t* v : {&s.vertices, &s.triangles, &s.vertices_resampled, &s.dropped_triangles,
                            &s.welded_vertices, &s.shortcut_edges, &s.base_vertices, &s.components})
@@ -352,6 +360,11 @@ Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what) {
       e.lower = NodeId(in.u32("edge"));
       e.upper = NodeId(in.u32("edge"));
     }
+  }
+  if (mrg.params.area_bins > 0) {
+    if (in.remaining() / 8 / mrg.params.area_bins < mrg.nodes.size()) in.fail("truncated area bins");
+    mrg.area_bins.resize(mrg.nodes.size() * mrg.params.area_bins);
+    for (double& v : mrg.area_bins) v = in.f64("area bin");
   }
   if (flags & flag_parts) {
     mrg.vertex_mu_n.resize(in.count(8, "vertex count"));
@@ -397,6 +410,9 @@ std::string mrg_to_json(const Mrg& mrg, bool with_parts, int indent) {
                        {"mu_min", n.mu_min},
                        {"mu_max", n.mu_max},
                        {"parent", n.parent.valid() ? ojson(n.parent.value) : ojson(nullptr)}});
+      if (const std::uint32_t nb = mrg.params.area_bins; nb > 0)
+        nodes.back()["bins"] = std::vector<double>(mrg.area_bins.begin() + std::ptrdiff_t{i} * nb,
+                                                   mrg.area_bins.begin() + std::ptrdiff_t{i + 1} * nb);
     }
     levels.push_back({{"level", level}, {"nodes", std::move(nodes)}});
   }
@@ -424,7 +440,7 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
     if (!format.is_string() || format.get<std::string>() != json_format_tag)
       r.fail("not a topomatch MRG (\"format\" is not \"topomatch-mrg\")");
     const std::uint64_t version = r.u64(j, "version", "MRG");
-    if (version != json_format_version && version != 1)
+    if (version < 1 || version > json_format_version)
       r.fail(fmt::format("unsupported JSON MRG version {} (this build reads 1 to {})", version, json_format_version));
     Mrg mrg;
     const ojson& params = r.field(j, "params", "MRG");
@@ -439,6 +455,11 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
       mrg.params.denoise = r.f64(params, "denoise", "params");
       if (!(mrg.params.denoise >= 0) || !std::isfinite(mrg.params.denoise))
         r.fail(fmt::format("params.denoise {} is not finite and >= 0", mrg.params.denoise));
+    }
+    if (version >= 3) {
+      mrg.params.area_bins = r.u32(params, "area_bins", "params");
+      if (mrg.params.area_bins > max_area_bins)
+        r.fail(fmt::format("params.area_bins {} not in [0, {}]", mrg.params.area_bins, max_area_bins));
     }
     const ojson& stats = r.field(j, "stats", "MRG");
     MeshStats& s = mrg.stats;
@@ -474,6 +495,14 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
         const ojson& parent = r.field(jn, "parent", nw);
         if (!parent.is_null()) n.parent = NodeId(r.u32(parent, nw + ".parent"));
         mrg.nodes.push_back(n);
+        if (mrg.params.area_bins > 0) {
+          const auto bins = r.list<double>(jn, "bins", [&](const ojson& v, const std::string& where) {
+            return r.f64(v, where);
+          });
+          if (bins.size() != mrg.params.area_bins)
+            r.fail(fmt::format("{}.bins has {} values, not {}", nw, bins.size(), mrg.params.area_bins));
+          mrg.area_bins.insert(mrg.area_bins.end(), bins.begin(), bins.end());
+        }
       }
       if (mrg.nodes.size() > std::numeric_limits<std::uint32_t>::max()) r.fail("too many nodes");
       mrg.level_offsets.push_back(static_cast<std::uint32_t>(mrg.nodes.size()));

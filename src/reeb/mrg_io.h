@@ -18,9 +18,11 @@
 namespace topomatch {
 
 /// Binary format version written by encode_mrg. Version 2 added
-/// params.denoise after shortcut_edges; decode_mrg also reads version 1
-/// (denoise 0). The JSON format has the same versions.
-inline constexpr std::uint32_t mrg_format_version = 2;
+/// params.denoise after shortcut_edges; version 3 params.area_bins after
+/// denoise and, when it is not 0, Mrg::area_bins after the cross edges.
+/// decode_mrg also reads versions 1 (denoise 0) and 2 (area_bins 0). The JSON
+/// format has the same versions.
+inline constexpr std::uint32_t mrg_format_version = 3;
 
 /// The 8 bytes every binary MRG file starts with.
 inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
@@ -31,23 +33,25 @@ inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
 /// `mrg` fails validate_mrg.
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts = true);
 
-/// Inverse of encode_mrg (versions 1 and 2). Throws InputError("<what>: <reason>") on a wrong
+/// Inverse of encode_mrg (versions 1 to 3). Throws InputError("<what>: <reason>") on a wrong
 /// magic, unsupported version, a negative or non-finite denoise, checksum mismatch, truncation, a count larger
 /// than the remaining bytes, or any validate_mrg violation.
 Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what = "MRG");
 
 /// MrgParams as the JSON object mrg_to_json writes under "params" (also used
 /// by the CLI): {"rnum", "base_radius_factor", "resample", "resample_factor",
-/// "shortcut_edges", "denoise"}.
+/// "shortcut_edges", "denoise", "area_bins"}.
 nlohmann::ordered_json mrg_params_to_json(const MrgParams& params);
 
-/// JSON text {"format": "topomatch-mrg", "version": 2, "params", "stats",
-/// "levels": [{"level", "nodes": [...]}], "edges", "cross_edges", "parts"?}.
+/// JSON text {"format": "topomatch-mrg", "version": 3, "params", "stats",
+/// "levels": [{"level", "nodes": [...]}], "edges", "cross_edges", "parts"?};
+/// each node has "bins" when params.area_bins is not 0.
 /// indent < 0 gives one line. Doubles round-trip bit-exactly. Throws
 /// InputError if `mrg` fails validate_mrg.
 std::string mrg_to_json(const Mrg& mrg, bool with_parts = true, int indent = -1);
 
-/// Inverse of mrg_to_json; also reads version 1 (no params.denoise: 0).
+/// Inverse of mrg_to_json; also reads versions 1 (no params.denoise: 0) and 2
+/// (no params.area_bins: 0).
 /// Throws InputError("<what>: <reason>") on malformed
 /// JSON, a wrong format tag or version, a missing or mistyped field, an id
 /// out of range, or any validate_mrg violation.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common/error.h"
 #include "geodesic/mu.h"
 #include "mesh/clean.h"
@@ -9,6 +11,7 @@
 #include "mesh/resample.h"
 #include "mesh/shortcut.h"
 #include "mesh/smooth.h"
+#include "reeb/area_bins.h"
 #include "reeb/build.h"
 
 namespace topomatch {
@@ -21,6 +24,7 @@ MrgParams mrg_params(const PipelineOptions& options) {
   p.resample_factor = options.resample ? options.resample_factor : 0.0;
   p.shortcut_edges = options.shortcut_edges;
   p.denoise = options.denoise;
+  p.area_bins = options.area_bins;
   return p;
 }
 
@@ -32,6 +36,7 @@ PipelineOptions pipeline_options_for(const MrgParams& params) {
   po.resample_factor = params.resample_factor;
   po.shortcut_edges = params.shortcut_edges;
   po.denoise = params.denoise;
+  po.area_bins = params.area_bins;
   po.keep_parts = false;
   if (!(mrg_params(po) == params))
     throw InputError("MRG parameters that this version's pipeline options cannot reproduce");
@@ -40,11 +45,19 @@ PipelineOptions pipeline_options_for(const MrgParams& params) {
 
 namespace {
 
+void drop_parts(Mrg& mrg) {
+  std::vector<double>().swap(mrg.vertex_mu_n);
+  std::vector<std::uint32_t>().swap(mrg.part_offsets);
+  std::vector<std::uint32_t>().swap(mrg.part_triangles);
+}
+
 PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTimes times) {
   if (options.rnum < 1 || options.rnum > 16) throw InputError("rnum must be between 1 and 16");
   if (!(options.base_radius_factor > 0)) throw InputError("base radius factor must be positive");
   if (!(options.denoise >= 0) || !std::isfinite(options.denoise))
     throw InputError("denoise scale must be finite and >= 0");
+  if (options.area_bins > max_area_bins)
+    throw InputError(fmt::format("area bins must be between 0 and {}", max_area_bins));
   Stopwatch watch;
   PipelineResult result;
   MeshStats& stats = result.mrg.stats;
@@ -91,9 +104,11 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
 
   MrgOptions mrg_options;
   mrg_options.rnum = options.rnum;
-  mrg_options.keep_parts = options.keep_parts;
+  mrg_options.keep_parts = options.keep_parts || options.area_bins > 0;  // the bins need the parts
   MeshStats kept = stats;
   result.mrg = build_mrg(mesh, mu.mu_n, mrg_options);
+  if (options.area_bins > 0) add_curvature_area_bins(result.mrg, mesh, options.area_bins);
+  if (!options.keep_parts) drop_parts(result.mrg);
   result.mrg.stats = kept;
   result.mrg.params = mrg_params(options);
   times.add("mrg", watch.lap());

@@ -24,6 +24,9 @@ struct PipelineOptions {
   std::size_t max_resampled_vertices = 4'000'000;  ///< bound on resampling work
   bool shortcut_edges = true;          ///< Figure 6
   bool keep_parts = true;              ///< keep per-vertex mu_n and finest T-set triangles
+  /// Section 7 (not in the paper's experiments): split a(m) by this many
+  /// bins of scaled mean curvature (reeb/area_bins.h); 0 = off, at most max_area_bins.
+  std::uint32_t area_bins = 0;
 };
 
 /// The MRG parameters recorded in an Mrg built with these options.
