@@ -1,14 +1,52 @@
 #include "cli/match_flags.h"
 
+#include <map>
+#include <string>
+
+#include "cli/options.h"
+
 namespace topomatch::cli {
 
+namespace {
+
+template <class T>
+void bind_match(PresetBinding& b, CLI::Option* opt, T& field, T MatchOptions::*member) {
+  b.appliers.push_back([opt, &field, member](const Configuration& c) {
+    if (opt->count() == 0) field = c.match.*member;
+  });
+}
+
+}  // namespace
+
 void add_match_flags(CLI::App& cmd, MatchOptions& options) {
-  cmd.add_option("-w,--weight", options.w, "Weight w of area against length in sim (section 5.4)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd.add_flag("!--no-boundary-sets", options.boundary_sets, "Disable matching at range boundaries (section 5.5)");
-  cmd.add_flag("--matched-adjacency", options.matched_adjacency,
-               "Let mat() also compare already matched neighbours (not in the paper; docs/matching.md)");
+  PresetBinding& b = preset_binding(cmd);
+  const MatchOptions d = preset_configuration(default_preset).match;
+  options.w = d.w;
+  options.boundary_sets = d.boundary_sets;
+  options.matched_adjacency = d.matched_adjacency;
+  options.label_rule = d.label_rule;
+  options.unpack_removed = d.unpack_removed;
+  auto* o = cmd.add_option("-w,--weight", options.w, "Weight w of area against length in sim (section 5.4)")
+                ->check(CLI::Range(0.0, 1.0))
+                ->capture_default_str();
+  bind_match(b, o, options.w, &MatchOptions::w);
+  o = cmd.add_flag("!--no-boundary-sets", options.boundary_sets, "Disable matching at range boundaries (section 5.5)");
+  bind_match(b, o, options.boundary_sets, &MatchOptions::boundary_sets);
+  o = cmd.add_flag("--matched-adjacency,!--no-matched-adjacency", options.matched_adjacency,
+                   "Let mat() also compare already matched neighbours (not in the paper; docs/matching.md)");
+  bind_match(b, o, options.matched_adjacency, &MatchOptions::matched_adjacency);
+  std::map<std::string, LabelRule> rules;
+  for (LabelRule r : {LabelRule::every_path, LabelRule::in_nlist, LabelRule::one_step, LabelRule::prefer,
+                      LabelRule::none})
+    rules[label_rule_name(r)] = r;
+  o = cmd.add_option("--labels", options.label_rule,
+                     "Rule 2 of section 5.2, MLIST labels: every_path (the paper, widest reading), in_nlist, "
+                     "one_step, prefer (a preference, not a veto) or none")
+          ->transform(CLI::CheckedTransformer(rules, CLI::ignore_case).description(""));
+  bind_match(b, o, options.label_rule, &MatchOptions::label_rule);
+  o = cmd.add_flag("--unpack-removed", options.unpack_removed,
+                   "A node without a candidate still unpacks its children (not in the paper; docs/matching.md)");
+  bind_match(b, o, options.unpack_removed, &MatchOptions::unpack_removed);
 }
 
 }  // namespace topomatch::cli

@@ -7,17 +7,33 @@
 
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "common/timer.h"
 #include "db/index.h"  // model_name
+#include "db/preset.h"
 #include "reeb/mrg.h"
 #include "reeb/pipeline.h"
 
 namespace topomatch::cli {
 
+/// --preset NAME on `cmd` (added once, however many flag groups bind to it):
+/// after parsing, every pipeline and match flag of `cmd` that was not given
+/// takes the named preset's value (db/preset.h); explicit flags win.
+struct PresetBinding {
+  std::string name{default_preset};
+  std::vector<std::function<void(const Configuration&)>> appliers;
+};
+PresetBinding& preset_binding(CLI::App& cmd);
+
+/// The configuration a command ran with: the preset's name and the options.
+Configuration configuration_of(CLI::App& cmd, const PipelineOptions& pipeline, const MatchOptions& match);
+
 /// Adds --rnum, --base-radius, --no-resample, --resample-factor, --no-shortcuts,
-/// --denoise, each defaulting to the paper's values held in `options`.
+/// --denoise, --area-bins, each defaulting to the default preset's value and
+/// bound to --preset (preset_binding). Other fields of `options` are kept.
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
 
 /// True if `path` names an MRG file (by extension .tmrg or .json, or by content).

@@ -1,0 +1,49 @@
+#pragma once
+// Named configurations: every parameter of MRG construction and of matching
+// in one value, so that a result can say what made it. "paper" is the
+// paper's configuration exactly (sections 4-6); "topomatch", the front ends'
+// default, is the best configuration measured (docs/matching.md, "Presets").
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "match/match.h"
+#include "reeb/pipeline.h"
+
+namespace topomatch {
+
+struct Configuration {
+  std::string preset;  ///< the preset it started from
+  PipelineOptions pipeline;
+  MatchOptions match;
+};
+
+/// The name of the front ends' default preset.
+inline constexpr std::string_view default_preset = "topomatch";
+
+/// The names of all presets, the default first.
+std::vector<std::string> preset_names();
+
+/// The configuration of a preset: "paper" gives PipelineOptions{} and
+/// MatchOptions{}; "topomatch" adds 7 curvature area bins (section 7),
+/// matched adjacency and no MLIST rule. Throws InputError naming the presets
+/// for an unknown name.
+Configuration preset_configuration(std::string_view name);
+
+/// The name of a rule-2 reading as written in JSON and on the command line
+/// ("every_path", ...), and its inverse (InputError for an unknown name).
+const char* label_rule_name(LabelRule rule);
+LabelRule parse_label_rule(std::string_view name);
+
+/// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency",
+/// "label_rule", "unpack_removed"}.
+nlohmann::ordered_json match_options_to_json(const MatchOptions& options);
+
+/// {"preset", "mrg": mrg_params_to_json(mrg_params(pipeline)), "match":
+/// match_options_to_json(match)}: what every JSON result records.
+nlohmann::ordered_json configuration_to_json(const Configuration& configuration);
+
+}  // namespace topomatch
