@@ -126,16 +126,21 @@ void write_synth_collection(const std::filesystem::path& dir, const SynthCollect
   if (ec) throw InputError(dir.string() + ": cannot create directory: " + ec.message());
   for (std::size_t i = 0; i < collection.shapes.size(); ++i)
     save_mesh(dir / (std::to_string(i + 1) + ".off"), collection.shapes[i].mesh);
-  const std::filesystem::path cla = dir / "classes.cla";
+  std::vector<std::string> shape_classes;
+  for (const SynthShape& s : collection.shapes) shape_classes.push_back(s.class_name);
+  write_psb_class_file(dir / "classes.cla", collection.class_names, shape_classes);
+}
+
+void write_psb_class_file(const std::filesystem::path& cla, const std::vector<std::string>& class_names,
+                          const std::vector<std::string>& shape_classes) {
   std::ofstream out(cla, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(cla.string() + ": cannot open for writing");
-  out << "PSB 1\n" << collection.class_names.size() << ' ' << collection.shapes.size() << '\n';
-  for (const std::string& name : collection.class_names) {
-    std::size_t count = 0;
-    for (const SynthShape& s : collection.shapes) count += s.class_name == name;
+  out << "PSB 1\n" << class_names.size() << ' ' << shape_classes.size() << '\n';
+  for (const std::string& name : class_names) {
+    const auto count = std::count(shape_classes.begin(), shape_classes.end(), name);
     out << '\n' << name << " 0 " << count << '\n';
-    for (std::size_t i = 0; i < collection.shapes.size(); ++i)
-      if (collection.shapes[i].class_name == name) out << i + 1 << '\n';
+    for (std::size_t i = 0; i < shape_classes.size(); ++i)
+      if (shape_classes[i] == name) out << i + 1 << '\n';
   }
   out.flush();
   if (!out) throw InputError(cla.string() + ": write failed");

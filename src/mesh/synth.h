@@ -50,4 +50,12 @@ SynthCollection make_synth_collection(const SynthOptions& options = {});
 /// cannot be written.
 void write_synth_collection(const std::filesystem::path& dir, const SynthCollection& collection);
 
+/// Writes the Princeton Shape Benchmark class file at `path`: "PSB 1", the
+/// class and model counts, then per class in class_names order a blank line,
+/// "<name> 0 <count>" and the 1-based ids of the models whose entry in
+/// shape_classes (model i+1 at index i) is that name. Throws InputError when
+/// the file cannot be written.
+void write_psb_class_file(const std::filesystem::path& path, const std::vector<std::string>& class_names,
+                          const std::vector<std::string>& shape_classes);
+
 }  // namespace topomatch
