@@ -237,13 +237,13 @@ Character snake() {
 Character insect() {
   Character c = named("insect", {-0.55, 0.3, 0});
   const Vec3 up{0, 1, 0}, fwd{1, 0, 0};
-  auto abdomen = c.add(0, {-0.15, 0.32, 0}, 0.1, 0.15, {up, -15, 15, 10});
-  auto thorax = c.add(abdomen, {0.12, 0.34, 0}, 0.09, 0.09, {up, -10, 10, 5});
+  auto abdomen = c.add(0, {-0.25, 0.32, 0}, 0.1, 0.15, {up, -15, 15, 10});
+  auto thorax = c.add(abdomen, {0.14, 0.34, 0}, 0.09, 0.09, {up, -10, 10, 5});
   auto head = c.add(thorax, {0.28, 0.36, 0}, 0.095, 0.08, {up, -20, 20, 15});
   for (double s : {1.0, -1.0}) {
     auto a = c.add(head, {0.38, 0.5, 0.06 * s}, 0.04, 0.036, {up, -20, 20, 20});
     c.add(a, {0.5, 0.56, 0.15 * s}, 0.036, 0.032, {up, -20, 20, 20});
-    const double x[3] = {0.2, 0.1, 0.0}, fan[3] = {0.14, 0.0, -0.14};
+    const double x[3] = {0.22, 0.06, -0.1}, fan[3] = {0.14, 0.0, -0.14};
     for (int l = 0; l < 3; ++l) {
       auto coxa = c.add(thorax, {x[l], 0.3, 0.1 * s}, 0.06, 0.05, kFixed);
       auto knee = c.add(coxa, {x[l] + fan[l], 0.45, 0.3 * s}, 0.045, 0.04, {fwd, -25, 25, 10});
@@ -332,18 +332,22 @@ bool is_oriented_sphere(const TriMesh& mesh) {
 // Tessellation `level` of a character: the implicit surface on a grid of
 // cell thinnest radius / (1.5 + 0.25 level) (fine enough for the thinnest
 // bone; each level has its own grid), then simplified by meshoptimizer to
-// about `target` vertices, unless every try breaks the surface.
+// about `target` vertices; the fine mesh itself if every try breaks the surface.
 TriMesh mesh_with_target(const Character& c, double target, std::size_t level) {
   double thinnest = c.thickest(0);
   for (const Bone& b : c.bones) thinnest = std::min({thinnest, b.r0, b.r1});
-  TriMesh fine = mesh_character(c, thinnest / (1.5 + 0.25 * static_cast<double>(level)));
-  if (static_cast<double>(fine.vertex_count()) <= 1.2 * target) return fine;
-  // The simplifier occasionally pinches a thin part; a slightly larger target avoids it.
-  for (double more : {1.0, 1.1, 1.25, 1.5}) {
-    TriMesh coarse = simplify_mesh(fine, more * target / static_cast<double>(fine.vertex_count()));
-    if (is_oriented_sphere(coarse)) return coarse;
+  const double cell = thinnest / (1.5 + 0.25 * static_cast<double>(level));
+  // The simplifier occasionally pinches a thin part; a slightly larger target
+  // or a slightly different grid avoids it.
+  for (double grid : {1.0, 0.96, 0.92}) {
+    TriMesh fine = mesh_character(c, cell * grid);
+    if (static_cast<double>(fine.vertex_count()) <= 1.2 * target) return fine;
+    for (double more : {1.0, 1.1, 1.25, 1.5}) {
+      TriMesh coarse = simplify_mesh(fine, more * target / static_cast<double>(fine.vertex_count()));
+      if (is_oriented_sphere(coarse)) return coarse;
+    }
   }
-  return fine;
+  return mesh_character(c, cell);
 }
 
 // ---------------------------------------------------------------- skinning
@@ -454,14 +458,18 @@ double gap(const Character& c, const std::vector<Rigid>& g, std::size_t a, std::
          c.thickest(a) - c.thickest(b);
 }
 
-// No two bones that share no joint come closer than at rest or than half the thicker radius.
+// Two bones that share no joint and are apart at rest keep at least half of
+// their rest gap, or of the thicker radius if that is smaller, between their
+// skins. (Bones already merged at rest, such as neighbouring arm roots, are
+// joined by skin anyway.)
 bool clear(const Character& c, const std::vector<Rigid>& posed) {
   const std::vector<Rigid> rest(c.bones.size());
   for (std::size_t a = 0; a < c.bones.size(); ++a)
     for (std::size_t b = a + 1; b < c.bones.size(); ++b) {
       if (share_joint(c, a, b)) continue;
-      const double need = std::min(gap(c, rest, a, b), 0.5 * std::max(c.thickest(a), c.thickest(b)));
-      if (gap(c, posed, a, b) < need - 1e-12) return false;
+      const double at_rest = gap(c, rest, a, b);
+      if (at_rest <= 0) continue;
+      if (gap(c, posed, a, b) < 0.5 * std::min(at_rest, 0.5 * std::max(c.thickest(a), c.thickest(b)))) return false;
     }
   return true;
 }
@@ -515,7 +523,7 @@ ArticulatedCollection make_articulated_collection(const ArticulatedOptions& opti
   tbb::parallel_for(std::size_t{0}, rigs.size(), [&](std::size_t g) {
     const Character& c = characters[g / levels];
     rigs[g].rest = mesh_with_target(c, kVertexTargets[g % levels] * options.detail, g % levels);
-    rigs[g].weights = skin_weights(c, rigs[g].rest, 0.05);
+    rigs[g].weights = skin_weights(c, rigs[g].rest, 0.04);
   });
   ArticulatedCollection out;
   out.shapes.resize(kClasses * poses);
