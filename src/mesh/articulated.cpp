@@ -155,7 +155,8 @@ Character quadruped() {
   return c;
 }
 
-// k arms radiating in the xz plane from a central body, each `segments` long.
+// k arms radiating in the xz plane from the root: a fixed bone to `start`, then
+// one movable bone of length `step` per further radius (radii.size() - 2 of them).
 void radial_arms(Character& c, unsigned k, double start, double droop, const std::vector<double>& radii,
                  double step, const Motion& curl) {
   for (unsigned i = 0; i < k; ++i) {
@@ -530,6 +531,7 @@ ArticulatedCollection make_articulated_collection(const ArticulatedOptions& opti
   tbb::parallel_for(std::size_t{0}, out.shapes.size(), [&](std::size_t i) {
     const std::size_t cls = i / poses, pose = i % poses, level = pose % levels;
     Rng stream(options.seed);
+    // As synth.cpp, with a constant of its own so the streams differ from synth's.
     Rng rng(stream.next() ^ (0x100000001b3ULL * (cls * 1000003 + pose + 1)) ^ 0xa271c0u);
     const Rig& rig = rigs[cls * levels + level];
     std::vector<Rigid> bones = random_pose(characters[cls], rng);

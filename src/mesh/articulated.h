@@ -49,15 +49,18 @@ struct ArticulatedCollection {
 /// Builds the collection. Each character is a tree of tapered capsules (bones)
 /// with its own proportions and limb counts, meshed as the smooth union of the
 /// capsules by mesh_implicit (closed, edge-manifold, genus 0, one component);
-/// the cell size is chosen per tessellation so that the rest mesh has about
-/// detail x (2,200 / 3,300 / 4,600 / 6,000) vertices (never coarser than half the
-/// thinnest bone radius). Skinning weights: each vertex is bound to the bone
+/// tessellation t is meshed on its own grid (cell = thinnest radius /
+/// (1.5 + 0.25 t)) and simplified (simplify_mesh) to about detail x
+/// (2,200 / 3,300 / 4,600 / 6,000)[t] vertices, retrying with a larger target or
+/// a shifted grid until the result is a closed, oriented, connected genus-0
+/// surface (docs/articulated.md). Skinning weights: each vertex is bound to the bone
 /// whose skin is nearest, then the weights are diffused over the mesh edges so
-/// they blend smoothly across joints. A pose draws, from its own stream seeded
+/// they blend smoothly across joints; vertices move by dual-quaternion skinning. A pose draws, from its own stream seeded
 /// by (seed, class, pose), an angle for every joint within that joint's limits
-/// (at most 90 degrees at elbows and knees, 10 to 45 at hips, shoulders and
-/// spines), rejects poses in which two bones that do not share a joint come
-/// closer than they are at rest or than half the thicker radius, and finally
+/// (at most 90 degrees at elbows, 80 at knees, 70 at shoulders and finger
+/// joints, 10 to 50 at hips and spines), rejects poses in which two bones that
+/// share no joint and are apart at rest keep less than half of min(rest gap,
+/// half the thicker radius) between their capsules, and finally
 /// moves the figure rigidly (uniformly random rotation, translation in
 /// [-1, 1]^3). A shape therefore does not depend on poses_per_class, and the
 /// result does not depend on the thread count.

@@ -253,7 +253,8 @@ TEST(Articulated, SameSeedSameBytesOtherSeedOtherPoses) {
   o.tessellations = 1;
   o.detail = 0.5;
   const auto a = testing::scratch_dir() / "a", b = a.parent_path() / "b";
-  write_articulated_collection(a, make_articulated_collection(o));
+  const ArticulatedCollection x = make_articulated_collection(o);
+  write_articulated_collection(a, x);
   write_articulated_collection(b, make_articulated_collection(o));
   std::size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(a)) {
@@ -263,7 +264,7 @@ TEST(Articulated, SameSeedSameBytesOtherSeedOtherPoses) {
   EXPECT_EQ(files, 18u);  // 16 meshes, classes.cla, correspondence.tsv
   ArticulatedOptions other = o;
   other.seed = 2;
-  const ArticulatedCollection x = make_articulated_collection(o), y = make_articulated_collection(other);
+  const ArticulatedCollection y = make_articulated_collection(other);
   for (std::size_t i = 0; i < x.shapes.size(); ++i) {
     EXPECT_NE(x.shapes[i].mesh.positions, y.shapes[i].mesh.positions) << i;
     EXPECT_EQ(x.shapes[i].mesh.triangles, y.shapes[i].mesh.triangles) << i;  // the rest meshes do not depend on the seed
