@@ -147,6 +147,22 @@ TEST(Cli, SynthWritesALabelledCollection) {
   EXPECT_TRUE(fs::exists(dir / "synth" / "1.off"));
 }
 
+TEST(Cli, SynthArticulatedWritesPosesAndCorrespondence) {
+  fs::path dir = testing::scratch_dir();
+  Result r = run("synth " + q(dir / "art") + " --articulated --poses 2 --tessellations 1 --detail 0.5", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "art" / "classes.cla"));
+  EXPECT_TRUE(fs::exists(dir / "art" / "16.off"));
+  EXPECT_FALSE(fs::exists(dir / "art" / "17.off"));
+  std::ifstream tsv(dir / "art" / "correspondence.tsv");
+  std::string magic;
+  std::getline(tsv, magic);
+  EXPECT_EQ(magic, "# topomatch articulated correspondence 1");
+  // The flags of one kind of collection are refused with the other.
+  EXPECT_EQ(run("synth " + q(dir / "x") + " --poses 2", dir).code, 2);
+  EXPECT_EQ(run("synth " + q(dir / "x") + " --articulated --per-class 2", dir).code, 2);
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   fs::path dir = testing::scratch_dir();
   EXPECT_EQ(run("", dir).code, 2);
