@@ -124,10 +124,11 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--no-boundary-sets") a.options.boundary_sets = false;
     else if (s == "--labels") a.options.label_rule = parse_label_rule(next());
     else if (s == "-w") a.options.w = std::stod(next());
+    else if (s == "--bin-weight") a.options.bin_weight = std::stod(next());
     else if (s == "--area-bins") a.pipeline.area_bins = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--rnum") a.pipeline.rnum = static_cast<std::uint32_t>(std::stoul(next()));
     else positional.push_back(s);
-    if (s.starts_with("-")) a.label += (a.label.empty() ? "" : " ") + s + (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" ? " " + std::string(argv[i]) : "");
+    if (s.starts_with("-")) a.label += (a.label.empty() ? "" : " ") + s + (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--bin-weight" ? " " + std::string(argv[i]) : "");
   }
   if (!positional.empty()) a.dir = positional[0];
   a.cla = positional.size() > 1 ? fs::path(positional[1]) : a.dir / "classes.cla";
@@ -185,8 +186,9 @@ int main(int argc, char** argv) try {
   }
   const auto& o = ev.overall;
   fmt::print("{:<40} NN {:.3f} FT {:.3f} ST {:.3f} E {:.3f} DCG {:.3f} mAP {:.3f} | SIM same-class median {:.3f}, "
-             "other {:.3f} | us/pair median {:.1f} mean {:.1f} max {:.0f}\n",
-             args.label, o.nn, o.ft, o.st, o.e, o.dcg, o.map, quantile(same, 0.5), quantile(other, 0.5),
+             "min {:.3f}, other {:.3f} max {:.3f} | us/pair median {:.1f} mean {:.1f} max {:.0f}\n",
+             args.label, o.nn, o.ft, o.st, o.e, o.dcg, o.map, quantile(same, 0.5), quantile(same, 0.0),
+             quantile(other, 0.5), quantile(other, 1.0),
              quantile(times, 0.5), std::accumulate(times.begin(), times.end(), 0.0) / std::max<std::size_t>(1, times.size()),
              quantile(times, 1.0));
   fmt::print("  same-class matched share of 1/rnum per level:");

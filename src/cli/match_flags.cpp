@@ -26,6 +26,7 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   options.matched_adjacency = d.matched_adjacency;
   options.label_rule = d.label_rule;
   options.unpack_removed = d.unpack_removed;
+  options.bin_weight = d.bin_weight;
   auto* o = cmd.add_option("-w,--weight", options.w, "Weight w of area against length in sim (section 5.4)")
                 ->check(CLI::Range(0.0, 1.0))
                 ->capture_default_str();
@@ -47,6 +48,11 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   o = cmd.add_flag("--unpack-removed", options.unpack_removed,
                    "A node without a candidate still unpacks its children (not in the paper; docs/matching.md)");
   bind_match(b, o, options.unpack_removed, &MatchOptions::unpack_removed);
+  o = cmd.add_option("--bin-weight", options.bin_weight,
+                     "Share of the area term that compares curvature area bins (MRGs built with --area-bins)")
+          ->check(CLI::Range(0.0, 1.0))
+          ->capture_default_str();
+  bind_match(b, o, options.bin_weight, &MatchOptions::bin_weight);
 }
 
 }  // namespace topomatch::cli

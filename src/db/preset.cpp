@@ -29,6 +29,7 @@ Configuration preset_configuration(std::string_view name) {
   if (name == "paper") return c;
   if (name == default_preset) {
     c.pipeline.area_bins = 7;
+    c.match.bin_weight = 0.5;
     c.match.matched_adjacency = true;
     c.match.label_rule = LabelRule::none;
     return c;
@@ -54,7 +55,8 @@ nlohmann::ordered_json match_options_to_json(const MatchOptions& o) {
           {"max_exhaustive_set", o.max_exhaustive_set},
           {"matched_adjacency", o.matched_adjacency},
           {"label_rule", label_rule_name(o.label_rule)},
-          {"unpack_removed", o.unpack_removed}};
+          {"unpack_removed", o.unpack_removed},
+          {"bin_weight", o.bin_weight}};
 }
 
 nlohmann::ordered_json configuration_to_json(const Configuration& c) {

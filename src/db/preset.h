@@ -28,8 +28,8 @@ inline constexpr std::string_view default_preset = "topomatch";
 std::vector<std::string> preset_names();
 
 /// The configuration of a preset: "paper" gives PipelineOptions{} and
-/// MatchOptions{}; "topomatch" adds 7 curvature area bins (section 7),
-/// matched adjacency and no MLIST rule. Throws InputError naming the presets
+/// MatchOptions{}; "topomatch" adds 7 curvature area bins (section 7) compared
+/// with bin weight 0.5, matched adjacency and no MLIST rule. Throws InputError naming the presets
 /// for an unknown name.
 Configuration preset_configuration(std::string_view name);
 
@@ -39,7 +39,7 @@ const char* label_rule_name(LabelRule rule);
 LabelRule parse_label_rule(std::string_view name);
 
 /// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency",
-/// "label_rule", "unpack_removed"}.
+/// "label_rule", "unpack_removed", "bin_weight"}.
 nlohmann::ordered_json match_options_to_json(const MatchOptions& options);
 
 /// {"preset", "mrg": mrg_params_to_json(mrg_params(pipeline)), "match":

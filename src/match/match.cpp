@@ -99,6 +99,8 @@ namespace {
 
 void check_options(const MatchOptions& o) {
   if (!(o.w >= 0 && o.w <= 1)) throw InputError(fmt::format("match: w = {} outside [0, 1]", o.w));
+  if (!(o.bin_weight >= 0 && o.bin_weight <= 1))
+    throw InputError(fmt::format("match: bin_weight = {} outside [0, 1]", o.bin_weight));
   if (o.max_exhaustive_set < 2 || o.max_exhaustive_set > 16)
     throw InputError(fmt::format("match: max_exhaustive_set = {} outside [2, 16]", o.max_exhaustive_set));
 }
@@ -120,6 +122,7 @@ public:
         max_exh_(o.max_exhaustive_set),
         label_rule_(o.label_rule),
         unpack_removed_(o.unpack_removed),
+        bin_weight_(o.bin_weight),
         sc_(sc),
         st_(stats) {}
 
@@ -290,7 +293,7 @@ private:
     Attribute sum;
     for (std::size_t k = 0; k < count; ++k) sum += go.attr(set[k]);
     const std::uint32_t nb = gs.bin_count();
-    if (nb == 0 || go.bin_count() != nb) return attribute_sim(gs.attr(m), sum, w_);
+    if (nb == 0 || go.bin_count() != nb || bin_weight_ == 0) return attribute_sim(gs.attr(m), sum, w_);
     const auto bm = gs.bins(m);
     double a = 0;
     for (std::uint32_t b = 0; b < nb; ++b) {
@@ -298,6 +301,7 @@ private:
       for (std::size_t k = 0; k < count; ++k) y += go.bins(set[k])[b];
       a += std::min(bm[b], y);
     }
+    a = bin_weight_ * a + (1 - bin_weight_) * std::min(gs.attr(m).a, sum.a);
     return w_ * a + (1 - w_) * std::min(gs.attr(m).l, sum.l);
   }
 
@@ -498,6 +502,7 @@ private:
   std::uint32_t max_exh_;
   LabelRule label_rule_;
   bool unpack_removed_;
+  double bin_weight_;
   MatchScratch::Impl& sc_;
   MatchStats& st_;
   double best_mat_ = 0;

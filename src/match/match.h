@@ -56,6 +56,10 @@ struct MatchOptions {
   /// ancestors in one MPAIR element", so one missing match at a coarse level
   /// does not lose the whole subtree below it. Off is section 5.3's removal.
   bool unpack_removed = false;
+  /// With area bins (Mrg::area_bins): the share of the area term that
+  /// compares bins (sum over bins of the smaller share) instead of whole
+  /// areas; 0 ignores the bins. In [0, 1].
+  double bin_weight = 1.0;
 };
 
 /// One element of MPAIR: one node on one side and one or more on the other

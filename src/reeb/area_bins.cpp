@@ -11,10 +11,14 @@
 
 namespace topomatch {
 
-std::uint32_t curvature_bin(double h, std::uint32_t bins) {
-  if (!(h > 0)) return 0;
-  const double k = std::floor(std::log2(h)) + 2;
-  return static_cast<std::uint32_t>(std::clamp(k, 0.0, static_cast<double>(bins - 1)));
+CurvatureShare curvature_share(double h, std::uint32_t bins) {
+  if (!(h > 0) || bins == 1) return {0, 0.0};
+  // Bin k is centred on log2 h = k - 1.5; between two centres the share moves linearly.
+  const double x = std::log2(h) + 1.5;
+  if (!(x > 0)) return {0, 0.0};
+  if (x >= bins - 1) return {bins - 1, 0.0};
+  const double k = std::floor(x);
+  return {static_cast<std::uint32_t>(k), x - k};
 }
 
 namespace {
@@ -31,8 +35,11 @@ std::vector<double> finest_bin_areas(const Mrg& mrg, const TriMesh& mesh, std::u
   std::vector<double> acc(mrg.node_count() * bins, 0.0);
   for (std::size_t t = 0; t < sub.mesh.triangle_count(); ++t) {
     const Triangle& tri = mesh.triangles[sub.triangle_origin[t]];
-    const std::uint32_t b = curvature_bin((h[tri[0]] + h[tri[1]] + h[tri[2]]) / 3, bins);
-    acc[node_of[t].index() * bins + b] += triangle_area(sub.mesh, t);
+    const CurvatureShare share = curvature_share((h[tri[0]] + h[tri[1]] + h[tri[2]]) / 3, bins);
+    const double area = triangle_area(sub.mesh, t);
+    double* row = acc.data() + node_of[t].index() * bins;
+    row[share.bin] += area * (1 - share.upper);
+    if (share.upper > 0) row[share.bin + 1] += area * share.upper;
   }
   return acc;
 }

@@ -11,14 +11,22 @@
 
 namespace topomatch {
 
-/// Bin of a scaled mean curvature value h (mesh/curvature.h) among `bins`:
-/// octaves, bin k holding [2^(k-2), 2^(k-1)), bin 0 everything below 1/2
-/// (and h <= 0 or NaN), the last bin everything above. Precondition: bins >= 1.
-std::uint32_t curvature_bin(double h, std::uint32_t bins);
+/// Where a scaled mean curvature value h (mesh/curvature.h) falls among
+/// `bins` octave bins: bin k is centred on h = 2^(k - 1.5) (a sphere, h = 1,
+/// lies halfway between bins 1 and 2); between two centres the area is shared linearly in log2 h, a
+/// fraction `upper` to bin + 1, so that a small change of curvature moves a
+/// small share of area (no jump at a bin edge). Below the first centre (and
+/// for h <= 0 or NaN) all goes to bin 0, above the last to the last bin.
+/// Precondition: bins >= 1.
+struct CurvatureShare {
+  std::uint32_t bin = 0;
+  double upper = 0;  ///< in [0, 1); 0 when bin is the last
+};
+CurvatureShare curvature_share(double h, std::uint32_t bins);
 
 /// Sets mrg.params.area_bins = bins and fills mrg.area_bins: the area of every
-/// piece of a triangle in a finest T-set goes to the bin of that triangle's
-/// mean corner curvature; each finest node's bins are then scaled to sum to
+/// piece of a triangle in a finest T-set goes to the bins of that triangle's
+/// mean corner curvature (curvature_share); each finest node's bins are then scaled to sum to
 /// its a(m), and coarser nodes sum their children's (equation 2). `mesh` is
 /// the mesh the MRG was built from (PipelineResult::mesh), and `mrg` must
 /// have part data. Throws InputError if bins is 0 or above max_area_bins, if

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -135,6 +137,63 @@ TEST_P(MatchPropertiesByOption, BoundedSymmetricAndConsistent) {
   }
   EXPECT_GT(sets, 20u) << "the random pairs should exercise boundary sets";
   EXPECT_GT(deep, 100u) << "the random pairs should match below the coarse levels";
+}
+
+// The range-sum bound of docs/retrieval.md: matched nodes share level and
+// range and each is matched once, whatever reading of rule 2 is used.
+double range_bound(const Mrg& r, const Mrg& s, double w) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<Attribute, Attribute>> sums;
+  for (const RNode& n : r.nodes) sums[{n.level, n.range}].first += n.attr;
+  for (const RNode& n : s.nodes) sums[{n.level, n.range}].second += n.attr;
+  double bound = 0;
+  for (const auto& [key, v] : sums) bound += attribute_sim(v.first, v.second, w);
+  return bound;
+}
+
+// The readings of rule 2 and unpack_removed (not the paper's; docs/matching.md)
+// relax what may pair, so the paper's validator does not apply; what must
+// still hold: SIM(R, R) = 1, 0 <= SIM <= the range bound, argument-order
+// freedom bit for bit, similarity() == match().
+TEST(MatchProperties, RuleReadingsKeepTheInvariants) {
+  MatchScratch scratch;
+  for (LabelRule rule : {LabelRule::every_path, LabelRule::in_nlist, LabelRule::one_step, LabelRule::prefer,
+                         LabelRule::none}) {
+    for (int variant = 0; variant < 4; ++variant) {
+      MatchOptions o;
+      o.label_rule = rule;
+      o.unpack_removed = variant & 1;
+      o.matched_adjacency = variant & 2;
+      for (std::uint64_t seed = 0; seed < 60; ++seed) {
+        const FineGraph g = testing::random_fine_graph(seed, options_for(seed));
+        const FineGraph h = perturb(g, seed + 1000);
+        const Mrg r = testing::build_mrg_from_fine(g).mrg, s = testing::build_mrg_from_fine(h).mrg;
+        const MatchResult rs = match(r, s, o), sr = match(s, r, o);
+        ASSERT_GE(rs.similarity, 0.0);
+        ASSERT_LE(rs.similarity, range_bound(r, s, o.w) + 1e-12) << "seed " << seed;
+        ASSERT_TRUE(same_bits(rs.similarity, sr.similarity)) << "seed " << seed;
+        const PreparedMrg pr(r), ps(s);
+        ASSERT_TRUE(same_bits(similarity(pr, ps, o, scratch), rs.similarity));
+        ASSERT_NEAR(match(r, r, o).similarity, 1.0, 1e-12) << "seed " << seed;
+      }
+    }
+  }
+}
+
+// Without a candidate, unpack_removed lets the children of a removed node
+// still match: never fewer matched pairs on perturbed copies than without it,
+// summed over many pairs.
+TEST(MatchProperties, UnpackRemovedRecoversSubtrees) {
+  std::size_t with = 0, without = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const FineGraph g = testing::random_fine_graph(seed, options_for(seed));
+    const Mrg r = testing::build_mrg_from_fine(g).mrg;
+    const Mrg s = testing::build_mrg_from_fine(perturb(g, seed + 31, 0.5)).mrg;
+    MatchOptions o;
+    without += match(r, s, o).pairs.size();
+    o.unpack_removed = true;
+    with += match(r, s, o).pairs.size();
+  }
+  EXPECT_GT(with, without);
 }
 
 TEST(MatchProperties, OtherWeightsAndNoSets) {

@@ -93,7 +93,8 @@ void fix_crc(std::vector<std::byte>& b) {
 
 // Offsets of the layout in docs/mrg.md.
 constexpr std::size_t off_version = 8, off_flags = 12, off_rnum = 16, off_resample = 28, off_denoise = 38;
-constexpr std::size_t off_levels = 118;
+constexpr std::size_t off_area_bins = 46;
+constexpr std::size_t off_levels = 122;
 constexpr std::size_t off_node_count = off_levels + 4 * (rnum + 1);
 constexpr std::size_t off_nodes = off_node_count + 4;
 constexpr std::size_t node_size = 48;
@@ -119,10 +120,11 @@ TEST(MrgBinary, RoundTripIsBitExact) {
   EXPECT_LT(encode_mrg(mrg, false).size(), encode_mrg(mrg, true).size());
 }
 
-// Version 1 (before params.denoise): the same layout without the 8 bytes at
-// off_denoise. Written here by cutting them out of a version 2 encoding.
+// Version 1 (before params.denoise and params.area_bins): the same layout
+// without the 12 bytes at off_denoise. Written here by cutting them out of a
+// version 3 encoding without area bins.
 std::vector<std::byte> as_version_1(std::vector<std::byte> bytes) {
-  bytes.erase(bytes.begin() + off_denoise, bytes.begin() + off_denoise + 8);
+  bytes.erase(bytes.begin() + off_denoise, bytes.begin() + off_denoise + 12);
   put_u32(bytes, off_version, 1);
   fix_crc(bytes);
   return bytes;
@@ -134,17 +136,54 @@ TEST(MrgBinary, ReadsVersion1WithDenoiseOff) {
   for (bool parts : {true, false}) {
     const auto v2 = encode_mrg(mrg, parts);
     const auto v1 = as_version_1(v2);
-    ASSERT_EQ(v1.size() + 8, v2.size());
+    ASSERT_EQ(v1.size() + 12, v2.size());
     const Mrg read = decode_mrg(v1, "old.tmrg");
     expect_identical(mrg, read, parts);
     EXPECT_EQ(read.params.denoise, 0.0);
-    EXPECT_EQ(encode_mrg(read, parts), v2);  // written again as version 2
+    EXPECT_EQ(encode_mrg(read, parts), v2);  // written again as version 3
   }
-  // A version 1 file with the denoise bytes left in is rejected (8 unexpected bytes).
+  // A version 1 file with the denoise and area_bins bytes left in is rejected (12 unexpected bytes).
   auto bad = encode_mrg(mrg, false);
   put_u32(bad, off_version, 1);
   fix_crc(bad);
   expect_rejected(bad, "version 1 with a denoise field");
+}
+
+// Version 2 (before params.area_bins): the 4 bytes at off_area_bins cut out.
+TEST(MrgBinary, ReadsVersion2WithoutAreaBins) {
+  const Mrg mrg = sample_mrg();
+  auto bytes = encode_mrg(mrg, true);
+  const auto v3 = bytes;
+  bytes.erase(bytes.begin() + off_area_bins, bytes.begin() + off_area_bins + 4);
+  put_u32(bytes, off_version, 2);
+  fix_crc(bytes);
+  const Mrg read = decode_mrg(bytes, "v2.tmrg");
+  expect_identical(mrg, read, true);
+  EXPECT_EQ(read.params.area_bins, 0u);
+  EXPECT_EQ(encode_mrg(read, true), v3);
+}
+
+// Area bins (section 7): stored after the cross edges, bit-exact in both formats.
+TEST(MrgBinary, AreaBinsRoundTrip) {
+  Mrg mrg = sample_mrg();
+  mrg.params.area_bins = 2;
+  for (const RNode& n : mrg.nodes) {
+    mrg.area_bins.push_back(n.attr.a * 0.25);
+    mrg.area_bins.push_back(n.attr.a - n.attr.a * 0.25);
+  }
+  const auto bytes = encode_mrg(mrg, false);
+  const Mrg read = decode_mrg(bytes);
+  EXPECT_EQ(read.params.area_bins, 2u);
+  EXPECT_EQ(read.area_bins, mrg.area_bins);
+  EXPECT_EQ(mrg_from_json(mrg_to_json(mrg, false)).area_bins, mrg.area_bins);
+  EXPECT_EQ(bytes.size(), encode_mrg(sample_mrg(), false).size() + 8 * mrg.area_bins.size());
+  // Bins that do not sum to a(m) are refused.
+  Mrg bad = mrg;
+  bad.area_bins[0] += 0.01;
+  EXPECT_THROW(validate_mrg(bad), InputError);
+  bad = mrg;
+  bad.area_bins.pop_back();
+  EXPECT_THROW(validate_mrg(bad), InputError);
 }
 
 TEST(MrgBinary, SameInputGivesSameBytes) {
@@ -155,8 +194,8 @@ TEST(MrgBinary, LayoutMatchesDocumentation) {
   const Mrg mrg = sample_mrg();
   const auto bytes = encode_mrg(mrg, false);
   EXPECT_EQ(std::memcmp(bytes.data(), "TMRG\r\n\x1a\n", 8), 0);
-  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), 2u);
-  EXPECT_EQ(mrg_format_version, 2u);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), 3u);
+  EXPECT_EQ(mrg_format_version, 3u);
   std::uint64_t denoise_bits = 0;
   for (int i = 0; i < 8; ++i) denoise_bits |= std::uint64_t{static_cast<std::uint8_t>(bytes[off_denoise + i])} << (8 * i);
   EXPECT_TRUE(same_bits(std::bit_cast<double>(denoise_bits), mrg.params.denoise));
@@ -188,9 +227,9 @@ TEST(MrgBinary, RejectsBadHeaderFields) {
   expect_rejected(bad, "wrong magic");
   for (bool crc : {false, true}) {
     bad = good;
-    put_u32(bad, off_version, 3);
+    put_u32(bad, off_version, 4);
     if (crc) fix_crc(bad);
-    expect_rejected(bad, "version 3");
+    expect_rejected(bad, "version 4");
   }
   for (double d : {-0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     bad = good;
@@ -288,23 +327,27 @@ TEST(MrgJson, RoundTripIsBitExact) {
   for (bool parts : {true, false})
     for (int indent : {-1, 2}) expect_identical(mrg, mrg_from_json(mrg_to_json(mrg, parts, indent)), parts);
   const std::string text = mrg_to_json(mrg, false);
-  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":2,", 0), 0u) << text.substr(0, 60);
+  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":3,", 0), 0u) << text.substr(0, 60);
   EXPECT_EQ(text.find("\"parts\""), std::string::npos);
-  EXPECT_NE(text.find("\"shortcut_edges\":true,\"denoise\":0.30000000000000004}"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"shortcut_edges\":true,\"denoise\":0.30000000000000004,\"area_bins\":0}"), std::string::npos)
+      << text;
 }
 
 TEST(MrgJson, ReadsVersion1WithDenoiseOff) {
   Mrg mrg = sample_mrg();
   std::string text = mrg_to_json(mrg, true);
-  replace_once(text, "\"version\":2", "\"version\":1");
-  replace_once(text, ",\"denoise\":0.30000000000000004", "");
+  replace_once(text, "\"version\":3", "\"version\":1");
+  replace_once(text, ",\"denoise\":0.30000000000000004,\"area_bins\":0", "");
   const Mrg read = mrg_from_json(text, "old.json");
   EXPECT_EQ(read.params.denoise, 0.0);
   mrg.params.denoise = 0;
   expect_identical(mrg, read, true);
-  // Version 2 requires the field.
+  // Version 2 requires the field, version 3 area_bins too.
   replace_once(text, "\"version\":1", "\"version\":2");
   expect_json_rejected(text, "version 2 without denoise");
+  replace_once(text, "\"version\":2", "\"version\":3");
+  replace_once(text, "\"shortcut_edges\":true", "\"shortcut_edges\":true,\"denoise\":0");
+  expect_json_rejected(text, "version 3 without area_bins");
 }
 
 TEST(MrgJson, RejectsCorruptDocuments) {
@@ -312,9 +355,10 @@ TEST(MrgJson, RejectsCorruptDocuments) {
   for (std::size_t n = 0; n < good.size(); n += good.size() / 17 + 1) expect_json_rejected(good.substr(0, n), "truncated");
   const std::vector<std::pair<std::string, std::string>> edits = {
       {"\"format\":\"topomatch-mrg\"", "\"format\":\"something-else\""},
-      {"\"version\":2", "\"version\":3"},
-      {"\"version\":2", "\"version\":0"},
-      {"\"version\":2", "\"version\":\"2\""},
+      {"\"version\":3", "\"version\":4"},
+      {"\"version\":3", "\"version\":0"},
+      {"\"version\":3", "\"version\":\"3\""},
+      {"\"area_bins\":0", "\"area_bins\":33"},
       {"\"denoise\":0.30000000000000004", "\"denoise\":-0.3"},
       {"\"denoise\":0.30000000000000004", "\"denoise\":\"0.3\""},
       {"\"rnum\":5", "\"rnum\":-5"},

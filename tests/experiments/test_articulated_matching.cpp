@@ -1,0 +1,65 @@
+// Generated articulated figures (mesh/articulated.h) under the default preset:
+// every character's rest pose is closer to each of its own 10 random poses
+// than to any pose of another character.
+
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "db/preset.h"
+#include "match/match.h"
+#include "mesh/articulated.h"
+#include "reeb/pipeline.h"
+
+namespace topomatch {
+namespace {
+
+struct Figures {
+  ArticulatedCollection collection;
+  std::vector<Mrg> rest;   // per class (one tessellation: group == class)
+  std::vector<Mrg> poses;  // collection order
+};
+
+const Figures& figures() {
+  static const Figures f = [] {
+    Figures out;
+    ArticulatedOptions o;
+    o.seed = 11;
+    o.poses_per_class = 10;
+    o.tessellations = 1;
+    out.collection = make_articulated_collection(o);
+    PipelineOptions p = preset_configuration(default_preset).pipeline;
+    p.keep_parts = false;
+    out.rest.resize(out.collection.rest_meshes.size());
+    out.poses.resize(out.collection.shapes.size());
+    tbb::parallel_for(std::size_t{0}, out.rest.size() + out.poses.size(), [&](std::size_t i) {
+      if (i < out.rest.size())
+        out.rest[i] = build_mrg_from_mesh(out.collection.rest_meshes[i], p).mrg;
+      else
+        out.poses[i - out.rest.size()] = build_mrg_from_mesh(out.collection.shapes[i - out.rest.size()].mesh, p).mrg;
+    });
+    return out;
+  }();
+  return f;
+}
+
+TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
+  const Figures& f = figures();
+  const MatchOptions m = preset_configuration(default_preset).match;
+  for (std::size_t c = 0; c < f.rest.size(); ++c) {
+    double own = 1, other = 0;
+    for (std::size_t i = 0; i < f.poses.size(); ++i) {
+      const double sim = match(f.rest[c], f.poses[i], m).similarity;
+      if (f.collection.shapes[i].group.index() == c)
+        own = std::min(own, sim);
+      else
+        other = std::max(other, sim);
+    }
+    EXPECT_GT(own, other) << f.collection.class_names[c];
+  }
+}
+
+}  // namespace
+}  // namespace topomatch
