@@ -12,8 +12,10 @@
 // and time together; never a pass/fail verdict. docs/articulated.md,
 // "Correspondence accuracy".
 //
-//   bench_correspondence [--preset NAME] [--seed N] [--poses N] [--tessellations N]
+//   bench_correspondence [--preset NAME] [--seed N] [--poses N] [--tessellations N] [--self]
 //     defaults: preset topomatch, seed 1, 8 poses per class, 1 tessellation
+//     --self: match each rest mesh against itself instead of its poses (a
+//     check of the measure: 1 everywhere unless the matcher swaps parts)
 //
 // Vertex mapping relied on (checked at run time for every mesh): clean_mesh
 // keeps vertices in order of first appearance and the generated meshes are
@@ -158,8 +160,13 @@ int main(int argc, char** argv) try {
   std::string preset(default_preset);
   ArticulatedOptions ao;
   ao.tessellations = 1;
+  bool self = false;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
+    if (flag == "--self") {
+      self = true;
+      continue;
+    }
     if (i + 1 >= argc) throw InputError(fmt::format("unknown flag or missing value: {}", flag));
     const char* value = argv[++i];
     if (flag == "--preset")
@@ -180,8 +187,9 @@ int main(int argc, char** argv) try {
   const auto t_start = std::chrono::steady_clock::now();
   const ArticulatedCollection col = make_articulated_collection(ao);
   const double t_generate = seconds_since(t_start);
-  fmt::print("preset {}, seed {}, {} poses per class, {} tessellation(s): {} shapes, {} groups\n", preset, ao.seed,
-             ao.poses_per_class, ao.tessellations, col.shapes.size(), col.rest_meshes.size());
+  fmt::print("preset {}, seed {}, {} poses per class, {} tessellation(s): {} shapes, {} groups{}\n", preset, ao.seed,
+             ao.poses_per_class, ao.tessellations, col.shapes.size(), col.rest_meshes.size(),
+             self ? " (--self: rest against rest)" : "");
 
   double t_build = 0, t_match = 0;
   std::vector<Built> rest(col.rest_meshes.size());
@@ -203,7 +211,7 @@ int main(int argc, char** argv) try {
         shape.mesh.triangles != col.rest_meshes[g].triangles)
       throw std::runtime_error("pose does not share vertex ids and triangles with its rest mesh");
     auto t0 = std::chrono::steady_clock::now();
-    const Built pose = build(shape.mesh, cfg.pipeline);
+    const Built pose = build(self ? col.rest_meshes[g] : shape.mesh, cfg.pipeline);
     t_build += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     const MatchResult result = match(rest[g].mrg, pose.mrg, cfg.match);
