@@ -13,9 +13,11 @@
 // "Correspondence accuracy".
 //
 //   bench_correspondence [--preset NAME] [--seed N] [--poses N] [--tessellations N] [--self]
+//                        [--label-rule RULE] [--unpack-removed]
 //     defaults: preset topomatch, seed 1, 8 poses per class, 1 tessellation
 //     --self: match each rest mesh against itself instead of its poses (a
 //     check of the measure: 1 everywhere unless the matcher swaps parts)
+//     --label-rule, --unpack-removed: override the preset's MatchOptions
 //
 // Vertex mapping relied on (checked at run time for every mesh): clean_mesh
 // keeps vertices in order of first appearance and the generated meshes are
@@ -160,17 +162,20 @@ int main(int argc, char** argv) try {
   std::string preset(default_preset);
   ArticulatedOptions ao;
   ao.tessellations = 1;
-  bool self = false;
+  bool self = false, unpack_removed = false;
+  std::string label_rule;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--self") {
-      self = true;
+    if (flag == "--self" || flag == "--unpack-removed") {
+      (flag == "--self" ? self : unpack_removed) = true;
       continue;
     }
     if (i + 1 >= argc) throw InputError(fmt::format("unknown flag or missing value: {}", flag));
     const char* value = argv[++i];
     if (flag == "--preset")
       preset = value;
+    else if (flag == "--label-rule")
+      label_rule = value;
     else if (flag == "--seed")
       ao.seed = parse_unsigned(flag, value);
     else if (flag == "--poses")
@@ -182,12 +187,15 @@ int main(int argc, char** argv) try {
   }
   Configuration cfg = preset_configuration(preset);
   cfg.pipeline.keep_parts = true;
+  if (!label_rule.empty()) cfg.match.label_rule = parse_label_rule(label_rule);
+  if (unpack_removed) cfg.match.unpack_removed = true;
   const std::uint32_t rnum = cfg.pipeline.rnum;
 
   const auto t_start = std::chrono::steady_clock::now();
   const ArticulatedCollection col = make_articulated_collection(ao);
   const double t_generate = seconds_since(t_start);
-  fmt::print("preset {}, seed {}, {} poses per class, {} tessellation(s): {} shapes, {} groups{}\n", preset, ao.seed,
+  fmt::print("preset {} (label rule {}{}), seed {}, {} poses per class, {} tessellation(s): {} shapes, {} groups{}\n",
+             preset, label_rule_name(cfg.match.label_rule), cfg.match.unpack_removed ? ", unpack removed" : "", ao.seed,
              ao.poses_per_class, ao.tessellations, col.shapes.size(), col.rest_meshes.size(),
              self ? " (--self: rest against rest)" : "");
 
