@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include "common/limits.h"
+#include "common/safe_write.h"
 #include "mesh/io_detail.h"
 
 namespace topomatch {
@@ -24,59 +26,88 @@ namespace detail {
 // ---------------------------------------------------------------- gzip
 
 namespace {
-// Uncompressed size limit: a few bytes must not be able to claim all memory.
-constexpr std::size_t kMaxInflatedBytes = std::size_t{2} << 30;
+
+constexpr std::size_t kHeadBytes = std::size_t{64} << 10;  // what check_head sees
+constexpr std::size_t kChunkBytes = std::size_t{256} << 10;
+
+// One inflate stream over `bytes`, handing out chunks of output.
+class Inflater {
+public:
+  Inflater(std::span<const std::byte> bytes, std::string_view name) : bytes_(bytes), name_(name) {
+    if (inflateInit2(&zs_, 16 + MAX_WBITS) != Z_OK) throw_input_error(name, "zlib initialisation failed");
+    zs_.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(bytes.data()));
+    in_left_ = bytes.size();
+  }
+  Inflater(const Inflater&) = delete;
+  Inflater& operator=(const Inflater&) = delete;
+  ~Inflater() { inflateEnd(&zs_); }
+
+  /// Fills `out` (kChunkBytes) as far as possible; returns the bytes produced, 0 at the end.
+  std::size_t next(std::byte* out) {
+    std::size_t produced = 0;
+    while (!done_ && produced < kChunkBytes) {
+      const auto in_chunk = static_cast<uInt>(std::min<std::size_t>(in_left_, std::numeric_limits<uInt>::max()));
+      zs_.avail_in = in_chunk;
+      zs_.next_out = reinterpret_cast<Bytef*>(out + produced);
+      zs_.avail_out = static_cast<uInt>(kChunkBytes - produced);
+      const uInt before = zs_.avail_out;
+      const int rc = inflate(&zs_, Z_NO_FLUSH);
+      in_left_ -= in_chunk - zs_.avail_in;
+      produced += before - zs_.avail_out;
+      if (rc == Z_STREAM_END) end_of_member();
+      else if (rc == Z_BUF_ERROR && in_left_ == 0) throw_input_error(name_, "truncated gzip data (unexpected end of stream)");
+      else if (rc != Z_OK && rc != Z_BUF_ERROR)
+        throw_input_error(name_, fmt::format("corrupt gzip data ({})", zs_.msg ? zs_.msg : "inflate failed"));
+    }
+    return produced;
+  }
+
+private:
+  void end_of_member() {
+    // Concatenated members form one stream (gzip -c a b); zero padding is tolerated.
+    const std::span<const std::byte> rest = bytes_.subspan(bytes_.size() - in_left_);
+    if (has_gzip_magic(rest)) {
+      if (inflateReset(&zs_) != Z_OK) throw_input_error(name_, "corrupt gzip data");
+      return;
+    }
+    for (std::byte b : rest)
+      if (b != std::byte{0}) throw_input_error(name_, "corrupt gzip data (trailing garbage after the stream)");
+    done_ = true;
+  }
+
+  std::span<const std::byte> bytes_;
+  std::string_view name_;
+  z_stream zs_{};
+  std::size_t in_left_ = 0;
+  bool done_ = false;
+};
+
 }  // namespace
 
 bool has_gzip_magic(std::span<const std::byte> bytes) {
   return bytes.size() >= 3 && bytes[0] == std::byte{0x1f} && bytes[1] == std::byte{0x8b} && bytes[2] == std::byte{8};
 }
 
-std::vector<std::byte> gunzip(std::span<const std::byte> bytes, std::string_view name) {
+std::vector<std::byte> gunzip(std::span<const std::byte> bytes, std::string_view name,
+                              const std::function<void(std::span<const std::byte>)>& check_head) {
   if (bytes.empty()) throw_input_error(name, "empty file");
   if (!has_gzip_magic(bytes)) throw_input_error(name, "not gzip data (bad magic bytes)");
-  z_stream zs{};
-  if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw_input_error(name, "zlib initialisation failed");
-  struct Guard {
-    z_stream* z;
-    ~Guard() { inflateEnd(z); }
-  } guard{&zs};
-  std::vector<std::byte> out(std::min<std::size_t>(std::max<std::size_t>(bytes.size() * 4, 1 << 16), kMaxInflatedBytes));
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(bytes.data()));
-  std::size_t in_left = bytes.size();
-  std::size_t produced = 0;
+  const std::uint64_t limit = input_limits().max_input_bytes;
+  Inflater inflater(bytes, name);
+  std::vector<std::byte> chunk(kChunkBytes);
+  std::vector<std::byte> out;
+  bool head_checked = !check_head;
   for (;;) {
-    if (produced == out.size()) {
-      if (out.size() >= kMaxInflatedBytes)
-        throw_input_error(name, fmt::format("decompresses to more than {} bytes", kMaxInflatedBytes));
-      out.resize(std::min(out.size() * 2, kMaxInflatedBytes));
+    const std::size_t n = inflater.next(chunk.data());
+    if (n > limit - std::min<std::uint64_t>(limit, out.size()))
+      throw_input_error(name, fmt::format("decompresses to more than {} (--max-input-size)", format_bytes(limit)));
+    out.insert(out.end(), chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(n));
+    if (!head_checked && (out.size() >= kHeadBytes || n == 0)) {
+      check_head(std::span<const std::byte>(out).first(std::min(out.size(), kHeadBytes)));
+      head_checked = true;
     }
-    const auto in_chunk = static_cast<uInt>(std::min<std::size_t>(in_left, std::numeric_limits<uInt>::max()));
-    const auto out_chunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, std::numeric_limits<uInt>::max()));
-    zs.avail_in = in_chunk;
-    zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-    zs.avail_out = out_chunk;
-    const int rc = inflate(&zs, Z_NO_FLUSH);
-    in_left -= in_chunk - zs.avail_in;
-    produced += out_chunk - zs.avail_out;
-    if (rc == Z_STREAM_END) {
-      // Concatenated members form one stream (gzip -c a b); zero padding is tolerated.
-      std::span<const std::byte> rest = bytes.subspan(bytes.size() - in_left);
-      if (has_gzip_magic(rest)) {
-        if (inflateReset(&zs) != Z_OK) throw_input_error(name, "corrupt gzip data");
-        continue;
-      }
-      for (std::byte b : rest)
-        if (b != std::byte{0}) throw_input_error(name, "corrupt gzip data (trailing garbage after the stream)");
-      break;
-    }
-    if (rc == Z_OK) continue;
-    if (rc == Z_BUF_ERROR && in_left == 0)
-      throw_input_error(name, "truncated gzip data (unexpected end of stream)");
-    if (rc == Z_BUF_ERROR) continue;
-    throw_input_error(name, fmt::format("corrupt gzip data ({})", zs.msg ? zs.msg : "inflate failed"));
+    if (n == 0) break;
   }
-  out.resize(produced);
   return out;
 }
 
@@ -146,7 +177,10 @@ TriMesh load_mesh_from_memory(std::span<const std::byte> bytes, std::string_view
   if (bytes.empty()) throw_input_error(name, "empty file (0 bytes)");
   std::vector<std::byte> inflated;
   if (parts.gz || detail::has_gzip_magic(bytes)) {
-    inflated = detail::gunzip(bytes, name);
+    const std::string& ext = parts.extension;
+    inflated = detail::gunzip(bytes, name, [&](std::span<const std::byte> head) {
+      detail::check_mesh_head(head, ext, name);
+    });
     if (inflated.empty()) throw_input_error(name, "empty file after decompression");
     bytes = inflated;
   }
@@ -170,10 +204,17 @@ TriMesh load_mesh(const std::filesystem::path& path) {
   if (ec || !fs::exists(status)) throw_input_error(name, "no such file");
   if (fs::is_directory(status)) throw_input_error(name, "is a directory, not a mesh file");
   if (!fs::is_regular_file(status)) throw_input_error(name, "not a regular file");
+  const std::uint64_t limit = input_limits().max_input_bytes;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > limit)
+    throw_input_error(name, fmt::format("is larger than the limit of {} (--max-input-size)", format_bytes(limit)));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_input_error(name, "cannot open for reading");
-  std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Read once at the size checked (no doubling growth); bytes appended meanwhile are not read.
+  std::vector<char> raw(ec ? 0 : static_cast<std::size_t>(size));
+  in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
   if (in.bad()) throw_input_error(name, "read error");
+  raw.resize(static_cast<std::size_t>(in.gcount()));
   return load_mesh_from_memory(std::as_bytes(std::span<const char>(raw)), name);
 }
 
@@ -274,11 +315,7 @@ void save_mesh(const std::filesystem::path& path, const TriMesh& mesh) {
     packed = detail::gzip(bytes, name);
     bytes = packed;
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw_input_error(name, fmt::format("cannot open for writing ({})", std::strerror(errno)));
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw_input_error(name, "write failed");
+  write_file_safely(path, bytes);
 }
 
 }  // namespace topomatch

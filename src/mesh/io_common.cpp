@@ -11,8 +11,90 @@
 
 namespace topomatch::detail {
 
+namespace {
+constexpr std::string_view kSpaceChars = " \t\r\n\f\v";
+}  // namespace
+
 void throw_input_error(std::string_view name, std::string_view reason) {
   throw InputError(fmt::format("{}: {}", name, reason));
+}
+
+std::string over_limit(std::uint64_t value, std::string_view what, std::uint64_t limit, std::string_view option) {
+  return fmt::format("{} {}, over the limit of {} ({})", value, what, limit, option);
+}
+
+std::string mesh_size_problem(std::uint64_t vertices, std::uint64_t triangles) {
+  const InputLimits& limits = input_limits();
+  if (vertices > limits.max_vertices) return over_limit(vertices, "vertices", limits.max_vertices, "--max-vertices");
+  if (triangles > limits.max_triangles)
+    return over_limit(triangles, "triangles", limits.max_triangles, "--max-triangles");
+  return {};
+}
+
+std::string polygon_problem(std::uint64_t face, std::uint64_t corners) {
+  const std::uint64_t limit = input_limits().max_polygon_corners;
+  if (corners <= limit) return {};
+  return fmt::format("face {} has {}", face, over_limit(corners, "corners", limit, "--max-polygon"));
+}
+
+namespace {
+// The first token of `text` after whitespace and #-comments.
+std::string_view first_token(std::string_view text) {
+  std::size_t i = 0;
+  for (;;) {
+    while (i < text.size() && kSpaceChars.find(text[i]) != std::string_view::npos) ++i;
+    if (i < text.size() && text[i] == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+      continue;
+    }
+    break;
+  }
+  std::size_t j = i;
+  while (j < text.size() && kSpaceChars.find(text[j]) == std::string_view::npos && text[j] != '#') ++j;
+  return text.substr(i, j - i);
+}
+
+void check_off_head(std::string_view text, std::string_view name) {
+  const std::string_view token = first_token(text);
+  std::string_view h = token;
+  for (std::string_view prefix : {"ST", "C", "N", "4", "n"})
+    if (h.substr(0, prefix.size()) == prefix) h.remove_prefix(prefix.size());
+  if (h != "OFF") {
+    if (looks_binary(text)) throw_input_error(name, "binary data, not an OFF file");
+    throw_input_error(name, "not an OFF file (no OFF header keyword)");
+  }
+  const auto after = static_cast<std::size_t>(token.data() - text.data()) + token.size();
+  if (first_token(text.substr(after)) == "BINARY") return;  // parse_off names it
+  if (looks_binary(text)) throw_input_error(name, "binary data in an ASCII OFF file");
+}
+
+void check_stl_head(std::span<const std::byte> head, std::string_view name) {
+  const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
+  const std::string_view first = first_token(text);
+  if (to_lower(first.substr(0, 5)) == "solid" && !looks_binary(text)) return;  // ASCII, counted as read
+  if (head.size() < 84) return;
+  const auto* c = reinterpret_cast<const unsigned char*>(head.data() + 80);
+  const std::uint64_t claimed =
+      std::uint64_t{c[0]} | std::uint64_t{c[1]} << 8 | std::uint64_t{c[2]} << 16 | std::uint64_t{c[3]} << 24;
+  if (std::string problem = mesh_size_problem(3 * claimed, claimed); !problem.empty())
+    throw_input_error(name, fmt::format("binary STL header claims {} triangles: {}", claimed, problem));
+}
+}  // namespace
+
+void check_mesh_head(std::span<const std::byte> head, std::string_view extension, std::string_view name) {
+  const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
+  if (extension == "off") {
+    check_off_head(text, name);
+  } else if (extension == "obj") {
+    if (looks_binary(text)) throw_input_error(name, "binary data, not an OBJ file");
+  } else if (extension == "ply") {
+    if (text.size() >= 5 && text.substr(0, 4) != "ply\n" && text.substr(0, 5) != "ply\r\n") {
+      if (looks_binary(text.substr(0, 256))) throw_input_error(name, "binary data, not a PLY file");
+      throw_input_error(name, "not a PLY file (no 'ply' magic line)");
+    }
+  } else if (extension == "stl") {
+    check_stl_head(head, name);
+  }
 }
 
 bool looks_binary(std::string_view text) {
@@ -370,6 +452,8 @@ void triangulate_soup(const std::vector<Vec3>& positions, const PolygonSoup& sou
 }
 
 void validate_mesh(const TriMesh& mesh, std::string_view name) {
+  if (std::string problem = mesh_size_problem(mesh.positions.size(), mesh.triangles.size()); !problem.empty())
+    throw_input_error(name, problem);
   if (mesh.positions.size() > std::numeric_limits<std::uint32_t>::max())
     throw_input_error(name, fmt::format("{} vertices exceed the 32-bit index range", mesh.positions.size()));
   for (std::size_t i = 0; i < mesh.positions.size(); ++i)

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -11,12 +12,24 @@
 #include <fmt/core.h>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "mesh/mesh.h"
 
 namespace topomatch::detail {
 
 /// Throws InputError("<name>: <reason>").
 [[noreturn]] void throw_input_error(std::string_view name, std::string_view reason);
+
+/// "<value> <what>, over the limit of <limit> (<option>)": the reason given
+/// when a limit of input_limits() is hit.
+std::string over_limit(std::uint64_t value, std::string_view what, std::uint64_t limit, std::string_view option);
+
+/// Reason to reject a mesh said to have `vertices` vertices and `triangles`
+/// triangles (input_limits(): --max-vertices, --max-triangles), or "".
+std::string mesh_size_problem(std::uint64_t vertices, std::uint64_t triangles);
+
+/// Reason to reject face `face` of `corners` corners (--max-polygon), or "".
+std::string polygon_problem(std::uint64_t face, std::uint64_t corners);
 
 /// True if `text` holds control bytes no text mesh format contains
 /// (NUL and the C0 controls other than tab, newline, vertical tab, form feed, CR).
@@ -100,9 +113,19 @@ TriMesh parse_stl(std::span<const std::byte> bytes, std::string_view name);
 TriMesh parse_with_assimp(std::span<const std::byte> bytes, std::string_view extension, std::string_view name);
 bool assimp_supports(std::string_view extension, std::string_view context);
 
-/// Decompresses gzip data (several members allowed). Throws InputError on
-/// corrupt or truncated data or output over the size limit.
-std::vector<std::byte> gunzip(std::span<const std::byte> bytes, std::string_view name);
+/// Decompresses gzip data (several members allowed), streaming: output is
+/// appended in chunks, never more than input_limits().max_input_bytes.
+/// `check_head`, if given, is called once with the first 64 KiB of output (or
+/// all of it if shorter) and may throw to stop early. Throws InputError on
+/// corrupt or truncated data or output over the limit.
+std::vector<std::byte> gunzip(std::span<const std::byte> bytes, std::string_view name,
+                              const std::function<void(std::span<const std::byte>)>& check_head = {});
+
+/// Rejects, from the first bytes of a file, what the reader of `extension`
+/// would reject after reading all of it: binary data in a text format, a
+/// missing magic line, a binary STL count over the limits. Throws InputError
+/// with the reader's own message; silent for anything it cannot decide.
+void check_mesh_head(std::span<const std::byte> head, std::string_view extension, std::string_view name);
 /// gzip-compresses `bytes`; InputError naming `name` if zlib fails.
 std::vector<std::byte> gzip(std::span<const std::byte> bytes, std::string_view name);
 bool has_gzip_magic(std::span<const std::byte> bytes);

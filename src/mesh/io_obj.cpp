@@ -26,6 +26,7 @@ TriMesh parse_obj(std::string_view text, std::string_view name) {
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
         r.fail(fmt::format("vertex {} has a NaN or Inf coordinate", mesh.positions.size() + 1));
       if (mesh.positions.size() == std::numeric_limits<std::uint32_t>::max()) r.fail("too many vertices");
+      if (std::string problem = mesh_size_problem(mesh.positions.size() + 1, 0); !problem.empty()) r.fail(problem);
       mesh.positions.push_back(p);
     } else if (keyword == "f" || keyword == "fo") {
       const std::size_t first = soup.indices.size();
@@ -46,11 +47,16 @@ TriMesh parse_obj(std::string_view text, std::string_view name) {
         if (resolved < 0 || resolved > std::numeric_limits<std::uint32_t>::max())
           r.fail(fmt::format("face index {} out of range ({} vertices so far)", idx, mesh.positions.size()));
         soup.indices.push_back(static_cast<std::uint32_t>(resolved));
+        if (std::string problem = polygon_problem(soup.face_count(), soup.indices.size() - first); !problem.empty())
+          r.fail(problem);
       }
       if (soup.indices.size() - first < 3)
         r.fail(fmt::format("face has {} vertices (at least 3 needed)", soup.indices.size() - first));
       soup.offsets.push_back(soup.indices.size());
       face_lines.push_back(line);
+      // A face of k corners becomes k - 2 triangles.
+      if (std::string problem = mesh_size_problem(0, soup.indices.size() - 2 * soup.face_count()); !problem.empty())
+        r.fail(problem);
       continue;  // the line end was reached by token_on_line
     }
     // Lines, points, groups, materials, texture coordinates, normals, curves: not needed.

@@ -53,6 +53,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
   }
   r.skip_line();
   if (looks_binary(text)) throw_input_error(name, "binary data in an ASCII OFF file");
+  if (std::string problem = mesh_size_problem(nv, nf); !problem.empty()) r.fail("header claims " + problem);
 
   const std::uint64_t coords = homogeneous ? 4 : 3;
   std::uint64_t need = 0;
@@ -83,6 +84,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
     const std::uint64_t k = r.read_uint("face vertex count");
     if (k < 3) r.fail(fmt::format("face {} has {} vertices (at least 3 needed)", f, k));
     if (k > r.remaining()) r.fail(fmt::format("face {} claims {} vertices (truncated or wrong counts)", f, k));
+    if (std::string problem = polygon_problem(f, k); !problem.empty()) r.fail(problem);
     face.clear();
     for (std::uint64_t j = 0; j < k; ++j) {
       const std::uint64_t idx = r.read_uint("vertex index");
@@ -90,6 +92,8 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
       face.push_back(static_cast<std::uint32_t>(idx));
     }
     triangulate_polygon(mesh.positions, face, mesh.triangles);
+    if (std::string problem = mesh_size_problem(nv, mesh.triangles.size()); !problem.empty())
+      r.fail("after triangulation: " + problem);
     r.skip_line();  // face colour
   }
   if (!r.at_end()) r.fail("data after the last face (wrong counts?)");

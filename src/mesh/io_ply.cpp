@@ -262,6 +262,7 @@ TriMesh parse_ply(std::span<const std::byte> bytes, std::string_view name) {
       if (ix < 0 || iy < 0 || iz < 0) throw_input_error(name, "vertex element lacks x, y or z");
       for (int i : {ix, iy, iz})
         if (e.properties[static_cast<std::size_t>(i)].is_list) throw_input_error(name, "vertex x, y, z must not be lists");
+      if (std::string problem = mesh_size_problem(e.count, 0); !problem.empty()) throw_input_error(name, problem);
       mesh.positions.resize(e.count);
     }
     if (is_face || is_strip) {
@@ -297,12 +298,15 @@ TriMesh parse_ply(std::span<const std::byte> bytes, std::string_view name) {
         for (std::int64_t& v : list) v = r.integer(p.type, "vertex index");
         if (is_face) {
           if (n < 3) r.fail(fmt::format("face {} has {} vertices (at least 3 needed)", i, n));
+          if (std::string problem = polygon_problem(i, static_cast<std::uint64_t>(n)); !problem.empty()) r.fail(problem);
           for (std::int64_t v : list) {
             if (v < 0 || v > std::numeric_limits<std::uint32_t>::max())
               r.fail(fmt::format("face {}: vertex index {} out of range", i, v));
             soup.indices.push_back(static_cast<std::uint32_t>(v));
           }
           soup.offsets.push_back(soup.indices.size());
+          if (std::string problem = mesh_size_problem(0, soup.indices.size() - 2 * soup.face_count()); !problem.empty())
+            r.fail(problem);
         } else {
           // Triangle strips: -1 restarts; odd triangles flip to keep the winding;
           // the degenerate triangles strips use to join are encoding, not mesh.
@@ -317,6 +321,7 @@ TriMesh parse_ply(std::span<const std::byte> bytes, std::string_view name) {
               if ((s - begin) % 2 == 1) std::swap(a, b);
               if (a == b || b == c || a == c) continue;
               strip_triangles.insert(strip_triangles.end(), {a, b, c});
+              if (std::string problem = mesh_size_problem(0, strip_triangles.size() / 3); !problem.empty()) r.fail(problem);
             }
             begin = j + 1;
           }

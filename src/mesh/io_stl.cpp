@@ -45,10 +45,13 @@ TriMesh parse_ascii_stl(std::string_view text, std::string_view name) {
           r.fail("vertex has a NaN or Inf coordinate");
         loop.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
         mesh.positions.push_back(p);
+        if (std::string problem = polygon_problem(mesh.triangles.size(), loop.size()); !problem.empty()) r.fail(problem);
       }
       if (loop.size() < 3) r.fail(fmt::format("facet has {} vertices (at least 3 needed)", loop.size()));
       expect("endfacet");
       triangulate_polygon(mesh.positions, loop, mesh.triangles);
+      if (std::string problem = mesh_size_problem(mesh.positions.size(), mesh.triangles.size()); !problem.empty())
+        r.fail(problem);
     }
   }
   return mesh;
@@ -88,6 +91,8 @@ TriMesh parse_stl(std::span<const std::byte> bytes, std::string_view name) {
                                         "(truncated or wrong count)",
                                         claimed, 84 + 50 * claimed, bytes.size()));
   }
+  if (std::string problem = mesh_size_problem(3 * claimed, claimed); !problem.empty())
+    throw_input_error(name, fmt::format("binary STL header claims {} triangles: {}", claimed, problem));
   TriMesh mesh;
   mesh.positions.reserve(3 * claimed);
   mesh.triangles.reserve(claimed);

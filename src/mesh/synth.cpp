@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <numbers>
 #include <system_error>
 
 #include "common/error.h"
+#include "common/safe_write.h"
 #include "mesh/generate.h"
 #include "mesh/io.h"
 
@@ -127,8 +129,7 @@ void write_synth_collection(const std::filesystem::path& dir, const SynthCollect
   for (std::size_t i = 0; i < collection.shapes.size(); ++i)
     save_mesh(dir / (std::to_string(i + 1) + ".off"), collection.shapes[i].mesh);
   const std::filesystem::path cla = dir / "classes.cla";
-  std::ofstream out(cla, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(cla.string() + ": cannot open for writing");
+  std::ostringstream out;
   out << "PSB 1\n" << collection.class_names.size() << ' ' << collection.shapes.size() << '\n';
   for (const std::string& name : collection.class_names) {
     std::size_t count = 0;
@@ -137,8 +138,7 @@ void write_synth_collection(const std::filesystem::path& dir, const SynthCollect
     for (std::size_t i = 0; i < collection.shapes.size(); ++i)
       if (collection.shapes[i].class_name == name) out << i + 1 << '\n';
   }
-  out.flush();
-  if (!out) throw InputError(cla.string() + ": write failed");
+  write_file_safely(cla, out.str());
 }
 
 }  // namespace topomatch

@@ -2,7 +2,10 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common/error.h"
+#include "common/limits.h"
 #include "geodesic/mu.h"
 #include "mesh/clean.h"
 #include "mesh/io.h"
@@ -40,6 +43,18 @@ PipelineOptions pipeline_options_for(const MrgParams& params) {
 
 namespace {
 
+// The memory budget of one build (--max-build-memory), checked before each
+// stage whose cost grows with the mesh.
+void check_budget(const TriMesh& mesh, const char* stage) {
+  const std::uint64_t budget = input_limits().max_build_memory;
+  const std::uint64_t need = estimated_build_bytes(mesh.vertex_count(), mesh.triangle_count());
+  if (need > budget)
+    throw InputError(fmt::format("{} vertices and {} triangles {} need about {} to build, over the budget of {} "
+                                 "(--max-build-memory)",
+                                 mesh.vertex_count(), mesh.triangle_count(), stage, format_bytes(need),
+                                 format_bytes(budget)));
+}
+
 PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTimes times) {
   if (options.rnum < 1 || options.rnum > 16) throw InputError("rnum must be between 1 and 16");
   if (!(options.base_radius_factor > 0)) throw InputError("base radius factor must be positive");
@@ -57,6 +72,7 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
   stats.dropped_triangles = cleaned.dropped_triangles;
   stats.area = surface_area(cleaned.mesh);
   times.add("clean", watch.lap());
+  check_budget(cleaned.mesh, "after cleaning");
 
   double radius = std::sqrt(options.base_radius_factor * stats.area);
   TriMesh mesh = std::move(cleaned.mesh);
@@ -75,6 +91,7 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
   }
   stats.vertices_resampled = mesh.vertex_count();
   times.add("resample", watch.lap());
+  check_budget(mesh, "after resampling");
 
   std::vector<WeightedEdge> shortcuts;
   if (options.shortcut_edges) shortcuts = shortcut_edges(mesh);
