@@ -13,6 +13,8 @@
 #include <zlib.h>
 
 #include "common/error.h"
+#include "common/limits.h"
+#include "common/safe_write.h"
 
 namespace topomatch {
 namespace {
@@ -202,6 +204,9 @@ std::vector<std::byte> read_file(const std::filesystem::path& path) {
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError(path.string() + ": cannot determine the file size");
+  if (static_cast<std::uint64_t>(size) > input_limits().max_input_bytes)
+    throw InputError(fmt::format("{}: is larger than the limit of {} (--max-input-size)", path.string(),
+                                 format_bytes(input_limits().max_input_bytes)));
   in.seekg(0, std::ios::beg);
   std::vector<std::byte> bytes(static_cast<std::size_t>(size));
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
@@ -499,35 +504,10 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
 }
 
 void save_mrg(const std::filesystem::path& path, const Mrg& mrg, bool with_parts) {
-  std::string text;
-  std::vector<std::byte> bytes;
-  const bool json = has_json_extension(path);
-  if (json)
-    text = mrg_to_json(mrg, with_parts, 1);
+  if (is_stdout_path(path) || has_json_extension(path))
+    write_file_safely(path, mrg_to_json(mrg, with_parts, 1), /*allow_stdout=*/true);
   else
-    bytes = encode_mrg(mrg, with_parts);
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot open for writing");
-    if (json)
-      out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    else
-      out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": write error");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot rename the temporary file: " + ec.message());
-  }
+    write_file_safely(path, encode_mrg(mrg, with_parts));
 }
 
 Mrg load_mrg(const std::filesystem::path& path) {

@@ -53,9 +53,11 @@ std::string mrg_to_json(const Mrg& mrg, bool with_parts = true, int indent = -1)
 /// out of range, or any validate_mrg violation.
 Mrg mrg_from_json(std::string_view text, const std::string& what = "MRG");
 
-/// Writes `mrg` to `path`: JSON if the extension is .json (any case), binary
-/// otherwise (.tmrg suggested). Writes a temporary file beside `path` and
-/// renames it, so a failed write leaves no partial file. Throws InputError.
+/// Writes `mrg` to `path`: JSON if the extension is .json (any case) or
+/// `path` is "-" (standard output), binary otherwise (.tmrg suggested).
+/// Written by write_file_safely (common/safe_write.h): a failed write leaves
+/// no partial file; devices, FIFOs and directories are refused. Throws
+/// InputError naming `path` and the reason.
 void save_mrg(const std::filesystem::path& path, const Mrg& mrg, bool with_parts = true);
 
 /// Reads a file written by save_mrg, detecting the format from its content.

@@ -53,7 +53,7 @@ namespace topomatch {
   X(cairo_surface_flush)                                                                                     \
   X(cairo_surface_mark_dirty)                                                                                \
   X(cairo_surface_status)                                                                                    \
-  X(cairo_surface_write_to_png)                                                                              \
+  X(cairo_surface_write_to_png_stream)                                                                       \
   X(cairo_text_extents)                                                                                      \
   X(cairo_translate)
 

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "common/error.h"
+#include "common/safe_write.h"
 #include "render/cairo_api.h"
 #include "render/cairo_util.h"
 
@@ -44,11 +46,20 @@ void write_png(const std::filesystem::path& path, const Image& image) {
       image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 4) {
     throw InputError(fmt::format("{}: cannot write an empty or malformed image", path.string()));
   }
+  checked_output_target(path);  // refuse devices, FIFOs, folders before the work of encoding
   SurfacePtr surface = surface_from_image(image);
-  const cairo_status_t status = cairo().cairo_surface_write_to_png(surface.get(), path.c_str());
+  std::vector<std::byte> png;
+  auto append = [](void* closure, const unsigned char* data, unsigned int length) -> cairo_status_t {
+    auto* out = static_cast<std::vector<std::byte>*>(closure);
+    const auto* bytes = reinterpret_cast<const std::byte*>(data);
+    out->insert(out->end(), bytes, bytes + length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  const cairo_status_t status = cairo().cairo_surface_write_to_png_stream(surface.get(), append, &png);
   if (status != CAIRO_STATUS_SUCCESS) {
     throw InputError(fmt::format("{}: cannot write PNG: {}", path.string(), cairo().cairo_status_to_string(status)));
   }
+  write_file_safely(path, png);
 }
 
 Image read_png(const std::filesystem::path& path) {

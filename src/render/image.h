@@ -60,8 +60,10 @@ Image make_image(int width, int height, Color fill);
 /// Converts a colour to 8-bit (rounded, clamped to [0, 1]).
 Rgba to_rgba(Color c);
 
-/// Writes `image` as an 8-bit RGBA PNG (via cairo). Throws InputError naming
-/// the path when the image is empty or the file cannot be written, or naming
+/// Writes `image` as an 8-bit RGBA PNG (via cairo), by write_file_safely
+/// (common/safe_write.h: devices, FIFOs, folders and "-" are refused). Throws
+/// InputError naming the path when the image is empty or the file cannot be
+/// written, or naming
 /// libcairo when it cannot be loaded (cairo_api.h).
 void write_png(const std::filesystem::path& path, const Image& image);
 
