@@ -8,13 +8,21 @@
 #include <cstring>
 #include <random>
 
+#include <zlib.h>
+
 #include "common/error.h"
 
 namespace topomatch {
 namespace {
 
 constexpr char k_magic[4] = {'T', 'M', 'D', '2'};
-constexpr std::uint32_t k_version = 1;
+// Version 2 appended a CRC32 of everything before it; version 1 (no
+// checksum) is still read.
+constexpr std::uint32_t k_version = 2;
+
+std::uint32_t crc32_of(std::span<const std::uint8_t> bytes) {
+  return static_cast<std::uint32_t>(crc32_z(crc32_z(0L, Z_NULL, 0), bytes.data(), bytes.size()));
+}
 
 // Unit double in [0, 1) from 53 random bits: the same on every platform,
 // unlike std::uniform_real_distribution.
@@ -105,6 +113,7 @@ std::vector<std::uint8_t> encode_d2(const D2Histogram& histogram) {
     std::uint64_t bits = std::bit_cast<std::uint64_t>(h);
     for (int i = 0; i < 8; ++i) out.push_back(std::uint8_t(bits >> (8 * i)));
   }
+  put_u32(out, crc32_of(out));
   return out;
 }
 
@@ -112,10 +121,14 @@ D2Histogram decode_d2(std::span<const std::uint8_t> bytes, const std::string& wh
   if (bytes.size() < 12 || std::memcmp(bytes.data(), k_magic, 4) != 0)
     throw InputError(fmt::format("{}: not a D2 histogram (bad magic)", what));
   std::uint32_t version = get_u32(bytes.data() + 4);
-  if (version != k_version) throw InputError(fmt::format("{}: D2 histogram version {} is not supported", what, version));
+  if (version != 1 && version != 2)
+    throw InputError(fmt::format("{}: D2 histogram version {} is not supported", what, version));
+  const std::size_t trailer = version == 2 ? 4 : 0;
   std::uint32_t count = get_u32(bytes.data() + 8);
-  if (count == 0 || bytes.size() != 12 + 8 * std::size_t(count))
+  if (count == 0 || bytes.size() != 12 + 8 * std::size_t(count) + trailer)
     throw InputError(fmt::format("{}: D2 histogram has {} bins but {} bytes", what, count, bytes.size()));
+  if (version == 2 && get_u32(bytes.data() + bytes.size() - 4) != crc32_of(bytes.first(bytes.size() - 4)))
+    throw InputError(fmt::format("{}: D2 histogram checksum mismatch (damaged)", what));
   D2Histogram h(count);
   double sum = 0;
   for (std::uint32_t i = 0; i < count; ++i) {

@@ -38,9 +38,11 @@ D2Histogram d2_histogram(const TriMesh& mesh, const D2Options& options = {}, con
 /// the sizes differ.
 double d2_similarity(std::span<const double> p, std::span<const double> q);
 
-/// Blob for the database: magic "TMD2", version, bin count, little-endian doubles.
+/// Blob for the database: magic "TMD2", version 2, bin count, little-endian
+/// doubles, CRC32 of all that (version 1, still read, had no checksum).
 std::vector<std::uint8_t> encode_d2(const D2Histogram& histogram);
-/// Inverse of encode_d2; checks magic, version, count and values. Throws
+/// Inverse of encode_d2 (versions 1 and 2); checks magic, version, count,
+/// checksum (version 2) and values. Throws
 /// InputError naming `what` on any inconsistency.
 D2Histogram decode_d2(std::span<const std::uint8_t> bytes, const std::string& what);
 

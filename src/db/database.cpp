@@ -311,11 +311,22 @@ Database Database::open_for_writing(const std::filesystem::path& path, const Dat
   return Database(path, std::move(impl), params);
 }
 
-std::map<std::string, StoredFile> Database::stored_files() const {
+std::map<std::string, StoredFile> Database::stored_files(bool verify_blobs) const {
   std::map<std::string, StoredFile> out;
-  Statement s(*impl_->connection, "SELECT path, hash, status, mrg IS NOT NULL, d2 IS NOT NULL FROM models",
+  Statement s(*impl_->connection,
+              fmt::format("SELECT path, hash, status, mrg IS NOT NULL, d2 IS NOT NULL{} FROM models",
+                          verify_blobs ? ", mrg, d2" : ""),
               "reading the models table");
-  while (s.step()) out[s.text(0)] = {s.text(1), s.text(2) == "ok", s.integer(3) != 0, s.integer(4) != 0};
+  while (s.step()) {
+    StoredFile& f = out[s.text(0)] = {s.text(1), s.text(2) == "ok", s.integer(3) != 0, s.integer(4) != 0, false};
+    if (!verify_blobs || !f.ok) continue;
+    try {
+      if (f.has_mrg && !(decode_mrg(s.blob<std::byte>(5)).params == params_.mrg)) f.damaged = true;
+      if (f.has_d2) decode_d2(s.blob<std::uint8_t>(6), "D2");
+    } catch (const InputError&) {
+      f.damaged = true;
+    }
+  }
   return out;
 }
 
@@ -456,7 +467,8 @@ std::vector<Entry> Database::load_entries(Descriptor descriptor, std::size_t* mi
         e.d2 = decode_d2(raw[i].d2, what);
       }
     } catch (const InputError& err) {
-      throw DatabaseError(fmt::format("damaged descriptor: {}", err.what()));
+      throw DatabaseError(fmt::format("damaged descriptor: {}; run `topomatch index` on its file again to rebuild it",
+                                      err.what()));
     }
   });
   return entries;

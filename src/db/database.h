@@ -58,6 +58,9 @@ struct StoredFile {
   bool ok = false;
   bool has_mrg = false;
   bool has_d2 = false;
+  /// A stored blob fails its checksum or its checks (filled only by
+  /// stored_files(true)); the row must be rebuilt.
+  bool damaged = false;
 };
 
 /// An open database. Not thread-safe: use one Database per thread.
@@ -86,8 +89,10 @@ public:
   const std::filesystem::path& path() const { return path_; }
   const DatabaseParams& params() const { return params_; }
 
-  /// path -> state of every stored row.
-  std::map<std::string, StoredFile> stored_files() const;
+  /// path -> state of every stored row. With `verify_blobs`, every stored
+  /// blob of an ok row is decoded (checksums, counts, the database's MRG
+  /// parameters) and StoredFile::damaged set where that fails.
+  std::map<std::string, StoredFile> stored_files(bool verify_blobs = false) const;
   /// Inserts or replaces the row of record.path, in its own transaction.
   void put(const ModelRecord& record);
   /// Inserts or replaces many rows in one transaction (bulk loading, bench).

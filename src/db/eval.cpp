@@ -61,6 +61,31 @@ RetrievalStats averaged(RetrievalStats s) {
   return s;
 }
 
+// Parents form a forest: following parents from any class must reach a root
+// ("0", or a name that is no class) without coming back.
+void check_parents(const Classification& cla, const std::string& what) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t c = 0; c < cla.classes.size(); ++c) index[cla.classes[c].name] = c;
+  enum : char { unknown, on_path, rooted };
+  std::vector<char> state(cla.classes.size(), unknown);
+  std::vector<std::size_t> path;
+  for (std::size_t start = 0; start < cla.classes.size(); ++start) {
+    path.clear();
+    std::size_t c = start;
+    while (state[c] == unknown) {  // each class is walked once: linear time
+      state[c] = on_path;
+      path.push_back(c);
+      auto it = index.find(cla.classes[c].parent);
+      if (it == index.end()) break;
+      c = it->second;
+      if (state[c] == on_path)
+        throw InputError(fmt::format("{}: class '{}' is its own ancestor (the parent classes form a cycle)", what,
+                                     cla.classes[c].name));
+    }
+    for (std::size_t p : path) state[p] = rooted;
+  }
+}
+
 }  // namespace
 
 Classification parse_cla(const std::string& text, const std::string& what) {
@@ -103,6 +128,7 @@ Classification parse_cla(const std::string& text, const std::string& what) {
   if (!tok.done()) throw InputError(fmt::format("{}: line {}: text after the last of {} classes", what, tok.line(), num_classes));
   if (models.size() != num_models)
     throw InputError(fmt::format("{}: header says {} models but the classes list {}", what, num_models, models.size()));
+  check_parents(cla, what);
   return cla;
 }
 

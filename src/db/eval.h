@@ -25,7 +25,8 @@ struct Classification {
 
 /// Parses the PSB .cla format ("PSB 1", class and model counts, then per class
 /// "name parent count" and that many model ids). Checks every count and that
-/// no model is listed twice. Throws InputError naming `what` and the line.
+/// no model is listed twice, and that no class is its own ancestor (parent "0"
+/// or a name that is no class is a root). Throws InputError naming `what` and the line.
 Classification parse_cla(const std::string& text, const std::string& what);
 Classification read_cla(const std::filesystem::path& path);
 

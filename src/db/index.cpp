@@ -108,13 +108,14 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
                          const std::function<void(std::size_t, std::size_t)>& progress) {
   if (db.params() != database_params(options))
     throw DatabaseError(fmt::format("{}: opened with other parameters than the index options", db.path().string()));
-  const auto stored = db.stored_files();
+  const auto stored = db.stored_files(/*verify_blobs=*/true);
   IndexSummary summary;
   summary.total = files.size();
 
   struct Result {
     std::size_t index = 0;
     bool skipped = false;
+    bool repaired = false;
     ModelRecord record;
   };
   tbb::concurrent_queue<Result> queue;
@@ -131,11 +132,14 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
           auto it = stored.find(files[i].string());
           if (it != stored.end() && it->second.ok && (!options.build_mrg || it->second.has_mrg) &&
               (!options.build_d2 || it->second.has_d2)) {
+            bool same = false;
             try {
-              res.skipped = sha256_file(files[i]) == it->second.hash;
+              same = sha256_file(files[i]) == it->second.hash;
             } catch (const Error&) {
-              res.skipped = false;  // unreadable now: rebuild to record the error
+              same = false;  // unreadable now: rebuild to record the error
             }
+            res.skipped = same && !it->second.damaged;
+            res.repaired = same && it->second.damaged;
           }
           if (!res.skipped) res.record = build_record(files[i], options);
         }
@@ -166,6 +170,7 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
         db.put(res.record);
         if (res.record.ok) {
           ++summary.indexed;
+          summary.repaired += res.repaired;
         } else {
           ++summary.failed;
           failed[res.index] = true;

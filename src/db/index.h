@@ -49,6 +49,7 @@ struct IndexSummary {
   std::size_t indexed = 0;  ///< built and committed (new or changed files, or earlier failures retried)
   std::size_t skipped = 0;  ///< same path and hash already stored with every requested descriptor
   std::size_t failed = 0;   ///< recorded with their error
+  std::size_t repaired = 0; ///< of `indexed`: unchanged files whose stored blobs were damaged (checksum), rebuilt
   std::vector<IndexFailure> failures;  ///< in file order
 };
 
@@ -57,7 +58,9 @@ struct IndexSummary {
 /// calling thread writes each result in its own transaction as it arrives,
 /// so a killed run loses only models still being built. A file that fails
 /// is recorded with status failed and its error, and the run goes on.
-/// `progress(done, total)` is called on the calling thread after each file.
+/// Unchanged files are skipped unless a stored blob fails its checks
+/// (Database::stored_files(true)): those are rebuilt and counted in
+/// `repaired`. `progress(done, total)` is called on the calling thread after each file.
 /// Throws DatabaseError if writing fails (work in flight is abandoned).
 IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>& files, const IndexOptions& options,
                          const std::function<void(std::size_t, std::size_t)>& progress = {});

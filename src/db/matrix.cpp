@@ -8,8 +8,11 @@
 #include <istream>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "common/error.h"
+#include "common/limits.h"
+#include "common/safe_write.h"
 
 namespace topomatch {
 namespace {
@@ -46,18 +49,9 @@ void write_matrix_tsv(const SimilarityMatrix& matrix, std::ostream& out) {
 }
 
 void write_matrix_tsv(const SimilarityMatrix& matrix, const std::filesystem::path& path) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot open for writing", tmp.string()));
-    write_matrix_tsv(matrix, out);
-    out.flush();
-    if (!out) throw InputError(fmt::format("{}: write failed", tmp.string()));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot write: {}", path.string(), ec.message()));
+  std::ostringstream text;
+  write_matrix_tsv(matrix, text);
+  write_file_safely(path, text.str(), /*allow_stdout=*/true);
 }
 
 SimilarityMatrix parse_matrix_tsv(std::istream& in, const std::string& what) {
@@ -67,6 +61,10 @@ SimilarityMatrix parse_matrix_tsv(std::istream& in, const std::string& what) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> header = split_tabs(line);
   if (header.size() < 2) throw InputError(fmt::format("{}: line 1: expected a tab-separated list of model names", what));
+  const std::uint64_t limit = input_limits().max_matrix_models;
+  if (header.size() - 1 > limit)
+    throw InputError(fmt::format("{}: line 1: {} models, over the limit of {} (--max-matrix)", what, header.size() - 1,
+                                 limit));
   m.names.assign(header.begin() + 1, header.end());
   std::set<std::string> seen;
   for (const std::string& name : m.names) {
@@ -74,7 +72,7 @@ SimilarityMatrix parse_matrix_tsv(std::istream& in, const std::string& what) {
     if (!seen.insert(name).second) throw InputError(fmt::format("{}: line 1: model '{}' appears twice", what, name));
   }
   const std::size_t n = m.names.size();
-  m.values.resize(n * n);
+  // Values grow row by row as rows are read: memory follows the bytes present, not the header's claim.
   std::size_t row = 0;
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
@@ -94,7 +92,7 @@ SimilarityMatrix parse_matrix_tsv(std::istream& in, const std::string& what) {
       auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
       if (ec != std::errc() || ptr != c.data() + c.size() || !std::isfinite(v))
         throw InputError(fmt::format("{}: line {}: '{}' is not a finite number", what, line_no, c));
-      m.at(row, j) = v;
+      m.values.push_back(v);
     }
     ++row;
   }

@@ -24,13 +24,16 @@ struct SimilarityMatrix {
 /// name then its similarities, printed as the shortest text that reads back
 /// to the same double. Names must not contain tabs or newlines (InputError).
 void write_matrix_tsv(const SimilarityMatrix& matrix, std::ostream& out);
-/// Writes atomically-enough: to `path`.tmp then renamed. Throws InputError
-/// naming the file if it cannot be written.
+/// Writes by write_file_safely (common/safe_write.h); "-" is standard output.
+/// Throws InputError naming the file if it cannot be written.
 void write_matrix_tsv(const SimilarityMatrix& matrix, const std::filesystem::path& path);
 
 /// Parses the TSV form. Checks that the matrix is square, that row names equal
 /// column names in order, that names are unique and non-empty and that every
-/// value is a finite number. Throws InputError naming `what` and the line.
+/// value is a finite number, and that there are at most
+/// input_limits().max_matrix_models names (--max-matrix, default 20,000).
+/// Memory grows with the rows read, never from the header's claim alone.
+/// Throws InputError naming `what` and the line.
 SimilarityMatrix parse_matrix_tsv(std::istream& in, const std::string& what);
 SimilarityMatrix read_matrix_tsv(const std::filesystem::path& path);
 
