@@ -47,7 +47,7 @@ void add_compare_command(CLI::App& app, Registry& registry) {
   cmd->add_option("INPUTS", args->inputs, "Mesh or MRG files (two or more)")->required()->expected(2, 1 << 20);
   cmd->add_flag("--json", args->json, "Print one JSON object (two inputs)");
   cmd->add_flag("--pairs", args->pairs, "List the matched R-node pairs (two inputs)");
-  cmd->add_option("-o,--output", args->out, "Write the matrix TSV here instead of standard output");
+  cmd->add_option("-o,--output", args->out, "Write the matrix TSV here (- or nothing: standard output)");
   add_match_flags(*cmd, args->match);
   add_pipeline_flags(*cmd, args->pipeline);
   registry[cmd] = [args] {

@@ -10,6 +10,7 @@
 #include "cli/match_flags.h"
 #include "cli/options.h"
 #include "common/error.h"
+#include "common/safe_write.h"
 #include "db/database.h"
 #include "db/eval.h"
 #include "db/matrix.h"
@@ -52,7 +53,7 @@ void add_eval_command(CLI::App& app, Registry& registry) {
       ->check(CLI::IsMember({"mrg", "d2"}))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
-  cmd->add_option("--pr-out", args->pr_out, "Write the precision-recall curve as TSV");
+  cmd->add_option("--pr-out", args->pr_out, "Write the precision-recall curve as TSV (- for standard output)");
   add_match_flags(*cmd, args->match);
   registry[cmd] = [args] {
     if (args->db.empty() == args->matrix.empty()) throw CLI::RequiredError("eval needs one of --db or --matrix");
@@ -70,11 +71,9 @@ void add_eval_command(CLI::App& app, Registry& registry) {
     }
     EvalResult r = evaluate(m, cla);
     if (!args->pr_out.empty()) {
-      std::ofstream out(args->pr_out, std::ios::binary | std::ios::trunc);
-      if (!out) throw InputError(fmt::format("{}: cannot open for writing", args->pr_out));
-      out << "recall\tprecision\n";
-      for (std::size_t i = 0; i < r.pr_recall.size(); ++i) out << fmt::format("{}\t{}\n", r.pr_recall[i], r.pr_precision[i]);
-      if (!out) throw InputError(fmt::format("{}: write failed", args->pr_out));
+      std::string out = "recall\tprecision\n";
+      for (std::size_t i = 0; i < r.pr_recall.size(); ++i) out += fmt::format("{}\t{}\n", r.pr_recall[i], r.pr_precision[i]);
+      write_file_safely(args->pr_out, out, /*allow_stdout=*/true);
     }
     if (args->json) {
       nlohmann::json out = stats_json(r.overall);

@@ -46,8 +46,9 @@ void add_index_command(CLI::App& app, Registry& registry) {
     IndexSummary s = index_files(db, files, options, [&](std::size_t done, std::size_t) { progress.update(done); });
     progress.finish();
     for (const IndexFailure& f : s.failures) std::fprintf(stderr, "topomatch: failed: %s\n", f.error.c_str());
-    std::printf("%s", fmt::format("{}: indexed {}, skipped {}, failed {} of {} files in {:.1f} s\n", args->db,
-                                  s.indexed, s.skipped, s.failed, s.total, watch.lap() / 1000)
+    const std::string repaired = s.repaired ? fmt::format(" ({} with damaged stored descriptors, rebuilt)", s.repaired) : "";
+    std::printf("%s", fmt::format("{}: indexed {}{}, skipped {}, failed {} of {} files in {:.1f} s\n", args->db,
+                                  s.indexed, repaired, s.skipped, s.failed, s.total, watch.lap() / 1000)
                           .c_str());
     std::fflush(stdout);
     if (s.failed > 0) throw ExitRequest{exit_failure};

@@ -42,7 +42,7 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("matrix", "Similarity of every pair of models, as a TSV matrix");
   cmd->add_option("--db", args->db, "Database file")->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "TSV file to write")->required();
+  cmd->add_option("-o,--output", args->output, "TSV file to write (- for standard output)")->required();
   cmd->add_option("--descriptor", args->descriptor, "Descriptor to compare")
       ->check(CLI::IsMember({"mrg", "d2"}))
       ->capture_default_str();
@@ -59,9 +59,10 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
     progress.finish();
     write_matrix_tsv(m, std::filesystem::path(args->output));
     std::size_t pairs = entries.size() * (entries.size() + 1) / 2;
-    std::printf("%s", fmt::format("{}: {} x {} {} similarities ({} pairs) in {:.1f} s\n", args->output, m.size(),
-                                  m.size(), args->descriptor, pairs, watch.lap() / 1000)
-                          .c_str());
+    std::fprintf(args->output == "-" ? stderr : stdout, "%s",
+                 fmt::format("{}: {} x {} {} similarities ({} pairs) in {:.1f} s\n", args->output, m.size(), m.size(),
+                             args->descriptor, pairs, watch.lap() / 1000)
+                     .c_str());
     std::fflush(stdout);
   };
 }

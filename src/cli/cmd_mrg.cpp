@@ -19,13 +19,15 @@ void add_mrg_command(CLI::App& app, Registry& registry) {
   CLI::App* cmd = app.add_subcommand("mrg", "Build the Multiresolutional Reeb Graph of a mesh and write it");
   cmd->add_option("MESH", args->mesh, "Mesh file (OFF, OBJ, PLY, STL, other assimp formats; optionally .gz)")
       ->required();
-  cmd->add_option("-o,--output", args->out, "Output file: .json for JSON, anything else (.tmrg) for binary")
+  cmd->add_option("-o,--output", args->out,
+                  "Output file: .json for JSON, anything else (.tmrg) for binary; - for JSON on standard output")
       ->required();
   cmd->add_flag("--no-parts", args->no_parts, "Omit per-vertex mu_n and T-set triangles (smaller file)");
   add_pipeline_flags(*cmd, args->pipeline);
   registry[cmd] = [args] {
     PipelineResult result = build_mrg_from_file(args->mesh, args->pipeline);
     save_mrg(args->out, result.mrg, !args->no_parts);
+    if (args->out == "-") return;  // standard output holds the MRG
     fmt::print("{}: {} R-nodes in {} levels -> {}\n", args->mesh, result.mrg.node_count(), result.mrg.rnum(),
                args->out);
   };

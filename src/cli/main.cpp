@@ -10,6 +10,7 @@
 #include <new>
 
 #include "cli/commands.h"
+#include "cli/limit_flags.h"
 #include "common/error.h"
 #include "common/version.h"
 
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads, "Worker threads (0: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
+  add_limit_flags(app);
+  app.fallthrough();  // global options (--threads, limits) also after the subcommand
 
   Registry registry;
   add_mrg_command(app, registry);
