@@ -77,7 +77,7 @@ void check_stl_head(std::span<const std::byte> head, std::string_view name) {
   const std::uint64_t claimed =
       std::uint64_t{c[0]} | std::uint64_t{c[1]} << 8 | std::uint64_t{c[2]} << 16 | std::uint64_t{c[3]} << 24;
   if (std::string problem = mesh_size_problem(3 * claimed, claimed); !problem.empty())
-    throw_input_error(name, fmt::format("binary STL header claims {} triangles: {}", claimed, problem));
+    throw_input_error(name, fmt::format("binary STL header claims {} triangles: {}, or a wrong count", claimed, problem));
 }
 }  // namespace
 

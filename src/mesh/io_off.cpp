@@ -53,7 +53,6 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
   }
   r.skip_line();
   if (looks_binary(text)) throw_input_error(name, "binary data in an ASCII OFF file");
-  if (std::string problem = mesh_size_problem(nv, nf); !problem.empty()) r.fail("header claims " + problem);
 
   const std::uint64_t coords = homogeneous ? 4 : 3;
   std::uint64_t need = 0;
@@ -61,6 +60,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
       need > r.remaining() + 1)
     r.fail(fmt::format("header claims {} vertices and {} faces but only {} bytes follow (wrong counts or truncated)",
                        nv, nf, r.remaining()));
+  if (std::string problem = mesh_size_problem(nv, nf); !problem.empty()) r.fail("header claims " + problem);
 
   TriMesh mesh;
   mesh.positions.resize(nv);
