@@ -189,7 +189,10 @@ TEST(Hostile, OutputRefusesDevicesFifosAndDirectories) {
   std::ofstream(dir / "tet.off") << kTetOff;
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
   fs::create_directories(dir / "folder");
+  // Devices only when not root: as root, a regression would replace /dev/full
+  // itself (it did); the FIFO below takes the same path through the code.
   for (const char* target : {"/dev/full", "/dev/null"}) {
+    if (::geteuid() == 0) break;
     const Result r = run("mrg " + q(dir / "tet.off") + " -o " + target, dir);
     EXPECT_EQ(r.code, 3) << r.err;
     EXPECT_TRUE(has(r.err, std::string(target) + ": is a character device; refusing to replace it")) << r.err;
