@@ -31,6 +31,12 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 include(cmake/topomatch.cmake)
+if(TOPOMATCH_BUILD_FUZZ)
+  # The parsers themselves, not only the harnesses, get coverage feedback and
+  # sanitizers: every library is built instrumented (fuzz/CMakeLists.txt links).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src)
 if(TOPOMATCH_BUILD_TESTS)

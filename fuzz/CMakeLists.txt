@@ -1,5 +1,7 @@
-# libFuzzer targets, one per parser: configure with CXX=clang++ -DTOPOMATCH_BUILD_FUZZ=ON.
+# libFuzzer targets, one per parser: configure with CXX=clang++ -DTOPOMATCH_BUILD_FUZZ=ON
+# (scripts/fuzz does). The libraries are instrumented too (top-level CMakeLists.txt).
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+set(fuzz_targets "")
 foreach(src ${fuzz_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -7,4 +9,6 @@ foreach(src ${fuzz_sources})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE topomatch_db topomatch_reeb topomatch_mesh)
+  list(APPEND fuzz_targets ${name})
 endforeach()
+add_custom_target(fuzz_all DEPENDS ${fuzz_targets})
