@@ -23,11 +23,12 @@ namespace topomatch {
 
 namespace detail {
 
+constexpr std::size_t kHeadBytes = std::size_t{64} << 10;  // what check_mesh_head sees
+
 // ---------------------------------------------------------------- gzip
 
 namespace {
 
-constexpr std::size_t kHeadBytes = std::size_t{64} << 10;  // what check_head sees
 constexpr std::size_t kChunkBytes = std::size_t{256} << 10;
 
 // One inflate stream over `bytes`, handing out chunks of output.
@@ -210,11 +211,22 @@ TriMesh load_mesh(const std::filesystem::path& path) {
     throw_input_error(name, fmt::format("is larger than the limit of {} (--max-input-size)", format_bytes(limit)));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_input_error(name, "cannot open for reading");
-  // Read once at the size checked (no doubling growth); bytes appended meanwhile are not read.
-  std::vector<char> raw(ec ? 0 : static_cast<std::size_t>(size));
+  // Read at the size checked (no doubling growth; bytes appended meanwhile are
+  // not read), the first 64 KiB first: what they rule out is not read at all.
+  const std::size_t total = ec ? 0 : static_cast<std::size_t>(size);
+  std::vector<char> raw(std::min(total, detail::kHeadBytes));
   in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
+  std::size_t got = static_cast<std::size_t>(in.gcount());
+  const auto head_bytes = std::as_bytes(std::span<const char>(raw.data(), got));
+  if (const NameParts parts = split_name(name); !parts.gz && !detail::has_gzip_magic(head_bytes))
+    detail::check_mesh_head(head_bytes, parts.extension, name);
+  if (got == raw.size() && total > raw.size()) {
+    raw.resize(total);  // only now: a file the head rules out is never held in memory
+    in.read(raw.data() + got, static_cast<std::streamsize>(total - got));
+    got += static_cast<std::size_t>(in.gcount());
+  }
   if (in.bad()) throw_input_error(name, "read error");
-  raw.resize(static_cast<std::size_t>(in.gcount()));
+  raw.resize(got);
   return load_mesh_from_memory(std::as_bytes(std::span<const char>(raw)), name);
 }
 

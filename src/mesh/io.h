@@ -25,8 +25,12 @@ namespace topomatch {
 /// Throws InputError ("<path>: <reason>", one line) when the file is missing,
 /// a directory, empty, of unknown extension, corrupt gzip, binary garbage,
 /// truncated, has wrong counts, out-of-range indices, NaN/Inf coordinates,
-/// or no triangles, and, for formats other than OFF/OBJ/PLY/STL, when
-/// libassimp cannot be loaded (naming it and its Debian package libassimp5).
+/// or no triangles, when a limit of input_limits() (common/limits.h) is hit
+/// (file or decompressed size, vertices, triangles, polygon corners; the
+/// message names the --max-* option), and, for formats other than
+/// OFF/OBJ/PLY/STL, when libassimp cannot be loaded (naming it and its Debian
+/// package libassimp5). gzip input is inflated in chunks and its first 64 KiB
+/// are checked for the named format before the rest is read.
 TriMesh load_mesh(const std::filesystem::path& path);
 
 /// Same as load_mesh for bytes already in memory; `name` supplies the
@@ -37,8 +41,9 @@ TriMesh load_mesh_from_memory(std::span<const std::byte> bytes, std::string_view
 /// .ply (binary little endian, double coordinates), .stl (binary, float
 /// coordinates); with a further `.gz` the file is gzip-compressed.
 /// OFF, OBJ and PLY keep coordinates bit for bit. Precondition: indices are
-/// < vertex_count(). Throws InputError on an unknown extension or when the
-/// file cannot be written.
+/// < vertex_count(). Written by write_file_safely (common/safe_write.h).
+/// Throws InputError on an unknown extension or when the file cannot be
+/// written or is not a regular file.
 void save_mesh(const std::filesystem::path& path, const TriMesh& mesh);
 
 /// True if load_mesh accepts this extension (given with or without the dot,

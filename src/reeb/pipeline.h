@@ -43,7 +43,9 @@ struct PipelineResult {
 };
 
 /// Builds the MRG of an already loaded mesh. Throws InputError if the mesh has
-/// no usable triangle after cleaning, or if an option is out of range (rnum
+/// no usable triangle after cleaning, if its estimated build memory
+/// (estimated_build_bytes, after cleaning and after resampling) exceeds
+/// input_limits().max_build_memory (--max-build-memory), or if an option is out of range (rnum
 /// not in [1, 16], base radius factor not > 0, denoise negative or not finite).
 /// With denoise > 0 the MRG and PipelineResult::mesh describe the denoised
 /// (then resampled) mesh; MeshStats::area stays the cleaned mesh's.
