@@ -23,6 +23,7 @@ void add_limit(CLI::App& app, const std::string& flag, const std::string& env, s
            target = v;
          },
          fmt::format("{} (default {})", help, shown))
+      ->type_name(size ? "SIZE" : "N")
       ->envname(env)
       ->group("Limits (raise them for huge inputs)");
 }
