@@ -47,7 +47,8 @@ constexpr const char* kLimit = "ulimit -v 1500000; ";
 
 Result run(const std::string& args, const fs::path& dir) {
   std::ostringstream cmd;
-  cmd << "bash -c \"" << kLimit << "exec '" << TOPOMATCH_EXE << "' " << args << "\" >" << q(dir / "out.txt")
+  // Run in `dir`, so that a relative output such as a file named "-" would land there.
+  cmd << "cd " << q(dir) << " && bash -c \"" << kLimit << "exec '" << TOPOMATCH_EXE << "' " << args << "\" >" << q(dir / "out.txt")
       << " 2>" << q(dir / "err.txt") << " </dev/null";
   const int status = std::system(cmd.str().c_str());
   Result r;
