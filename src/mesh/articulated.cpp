@@ -6,9 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <numbers>
 
 #include "common/error.h"
+#include "common/safe_write.h"
 #include "mesh/generate.h"
 #include "mesh/components.h"
 #include "mesh/io.h"
@@ -559,9 +561,7 @@ void write_articulated_collection(const std::filesystem::path& dir, const Articu
     shape_classes.push_back(collection.shapes[i].class_name);
   }
   write_psb_class_file(dir / "classes.cla", collection.class_names, shape_classes);
-  const std::filesystem::path tsv = dir / "correspondence.tsv";
-  std::ofstream out(tsv, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(tsv.string() + ": cannot open for writing");
+  std::ostringstream out;
   out << "# topomatch articulated correspondence 1\n"
       << "model\tclass\tgroup\trest_model\tpose\ttessellation\tvertices\ttriangles\n";
   std::map<ArticulatedGroupId, std::size_t> first;  // model id of the first shape of each group
@@ -571,8 +571,7 @@ void write_articulated_collection(const std::filesystem::path& dir, const Articu
     out << i + 1 << '\t' << s.class_name << '\t' << s.group.value << '\t' << first.at(s.group) << '\t' << s.pose
         << '\t' << s.tessellation << '\t' << s.mesh.vertex_count() << '\t' << s.mesh.triangle_count() << '\n';
   }
-  out.flush();
-  if (!out) throw InputError(tsv.string() + ": write failed");
+  write_file_safely(dir / "correspondence.tsv", out.str());
 }
 
 }  // namespace topomatch

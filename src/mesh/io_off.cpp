@@ -60,6 +60,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
       need > r.remaining() + 1)
     r.fail(fmt::format("header claims {} vertices and {} faces but only {} bytes follow (wrong counts or truncated)",
                        nv, nf, r.remaining()));
+  if (std::string problem = mesh_size_problem(nv, nf); !problem.empty()) r.fail("header claims " + problem);
 
   TriMesh mesh;
   mesh.positions.resize(nv);
@@ -83,6 +84,7 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
     const std::uint64_t k = r.read_uint("face vertex count");
     if (k < 3) r.fail(fmt::format("face {} has {} vertices (at least 3 needed)", f, k));
     if (k > r.remaining()) r.fail(fmt::format("face {} claims {} vertices (truncated or wrong counts)", f, k));
+    if (std::string problem = polygon_problem(f, k); !problem.empty()) r.fail(problem);
     face.clear();
     for (std::uint64_t j = 0; j < k; ++j) {
       const std::uint64_t idx = r.read_uint("vertex index");
@@ -90,6 +92,8 @@ TriMesh parse_off(std::string_view text, std::string_view name) {
       face.push_back(static_cast<std::uint32_t>(idx));
     }
     triangulate_polygon(mesh.positions, face, mesh.triangles);
+    if (std::string problem = mesh_size_problem(nv, mesh.triangles.size()); !problem.empty())
+      r.fail("after triangulation: " + problem);
     r.skip_line();  // face colour
   }
   if (!r.at_end()) r.fail("data after the last face (wrong counts?)");

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <numbers>
 #include <system_error>
 
 #include "common/error.h"
+#include "common/safe_write.h"
 #include "mesh/generate.h"
 #include "mesh/io.h"
 
@@ -133,8 +135,7 @@ void write_synth_collection(const std::filesystem::path& dir, const SynthCollect
 
 void write_psb_class_file(const std::filesystem::path& cla, const std::vector<std::string>& class_names,
                           const std::vector<std::string>& shape_classes) {
-  std::ofstream out(cla, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(cla.string() + ": cannot open for writing");
+  std::ostringstream out;
   out << "PSB 1\n" << class_names.size() << ' ' << shape_classes.size() << '\n';
   for (const std::string& name : class_names) {
     const auto count = std::count(shape_classes.begin(), shape_classes.end(), name);
@@ -142,8 +143,7 @@ void write_psb_class_file(const std::filesystem::path& cla, const std::vector<st
     for (std::size_t i = 0; i < shape_classes.size(); ++i)
       if (shape_classes[i] == name) out << i + 1 << '\n';
   }
-  out.flush();
-  if (!out) throw InputError(cla.string() + ": write failed");
+  write_file_safely(cla, out.str());
 }
 
 }  // namespace topomatch
