@@ -3,31 +3,32 @@
 #include <fmt/format.h>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
+#include "api/api.h"
+#include "api/json.h"
 #include "cli/commands.h"
 #include "cli/match_flags.h"
 #include "cli/options.h"
-#include "common/error.h"
-#include "db/database.h"
-#include "db/eval.h"
-#include "db/matrix.h"
-#include "db/search.h"
 
 namespace topomatch::cli {
-
-std::vector<Entry> entries_with_unique_names(const Database& db, Descriptor descriptor);  // cmd_matrix.cpp
-
 namespace {
-
-nlohmann::json stats_json(const RetrievalStats& s) {
-  return {{"queries", s.queries}, {"nn", s.nn}, {"ft", s.ft}, {"st", s.st}, {"e", s.e}, {"dcg", s.dcg}, {"map", s.map}};
-}
 
 std::string stats_row(const std::string& label, const RetrievalStats& s) {
   return fmt::format("{:<16} {:>7} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f}\n", label, s.queries, s.nn,
                      s.ft, s.st, s.e, s.dcg, s.map);
+}
+
+void print_eval(const EvalResult& r) {
+  std::string text = fmt::format("{:<16} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n", "class", "queries", "NN", "FT",
+                                 "ST", "E", "DCG", "mAP");
+  for (std::size_t c = 0; c < r.class_names.size(); ++c) text += stats_row(r.class_names[c], r.per_class[c]);
+  text += stats_row("all", r.overall);
+  text += "PR curve (recall: precision):";
+  for (std::size_t i = 0; i < r.pr_recall.size(); ++i)
+    text += fmt::format(" {:.2f}:{:.3f}", r.pr_recall[i], r.pr_precision[i]);
+  text += "\n";
+  std::printf("%s", text.c_str());
 }
 
 }  // namespace
@@ -48,62 +49,25 @@ void add_eval_command(CLI::App& app, Registry& registry) {
   auto* db_opt = cmd->add_option("--db", args->db, "Database to compare all pairs of");
   auto* matrix_opt = cmd->add_option("--matrix", args->matrix, "Similarity matrix TSV from `topomatch matrix`");
   db_opt->excludes(matrix_opt);
-  cmd->add_option("--descriptor", args->descriptor, "Descriptor to compare (with --db)")
-      ->check(CLI::IsMember({"mrg", "d2"}))
-      ->capture_default_str();
+  add_descriptor_flag(*cmd, args->descriptor, "Descriptor to compare (with --db)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_option("--pr-out", args->pr_out, "Write the precision-recall curve as TSV");
   add_match_flags(*cmd, args->match);
   registry[cmd] = [args] {
     if (args->db.empty() == args->matrix.empty()) throw CLI::RequiredError("eval needs one of --db or --matrix");
-    Classification cla = read_cla(args->classes);
-    SimilarityMatrix m;
-    if (!args->matrix.empty()) {
-      m = read_matrix_tsv(args->matrix);
-    } else {
-      Descriptor descriptor = parse_descriptor(args->descriptor);
-      Database db = Database::open(args->db);
-      std::vector<Entry> entries = entries_with_unique_names(db, descriptor);
-      Progress progress("matrix rows", entries.size());
-      m = similarity_matrix(entries, descriptor, args->match, [&](std::size_t done, std::size_t) { progress.update(done); });
-      progress.finish();
-    }
-    EvalResult r = evaluate(m, cla);
-    if (!args->pr_out.empty()) {
-      std::ofstream out(args->pr_out, std::ios::binary | std::ios::trunc);
-      if (!out) throw InputError(fmt::format("{}: cannot open for writing", args->pr_out));
-      out << "recall\tprecision\n";
-      for (std::size_t i = 0; i < r.pr_recall.size(); ++i) out << fmt::format("{}\t{}\n", r.pr_recall[i], r.pr_precision[i]);
-      if (!out) throw InputError(fmt::format("{}: write failed", args->pr_out));
-    }
-    if (args->json) {
-      nlohmann::json out = stats_json(r.overall);
-      out["source"] = args->matrix.empty() ? args->db : args->matrix;
-      if (args->matrix.empty()) out["descriptor"] = args->descriptor;
-      out["classes"] = args->classes;
-      out["models"] = m.size();
-      out["ignored_models"] = r.ignored_models;
-      out["singleton_queries"] = r.singleton_queries;
-      nlohmann::json per_class = nlohmann::json::array();
-      for (std::size_t c = 0; c < r.class_names.size(); ++c) {
-        nlohmann::json j = stats_json(r.per_class[c]);
-        j["class"] = r.class_names[c];
-        per_class.push_back(std::move(j));
-      }
-      out["per_class"] = std::move(per_class);
-      out["pr"] = {{"recall", r.pr_recall}, {"precision", r.pr_precision}};
-      std::printf("%s\n", out.dump(2).c_str());
-    } else {
-      std::string text = fmt::format("{:<16} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n", "class", "queries", "NN",
-                                     "FT", "ST", "E", "DCG", "mAP");
-      for (std::size_t c = 0; c < r.class_names.size(); ++c) text += stats_row(r.class_names[c], r.per_class[c]);
-      text += stats_row("all", r.overall);
-      text += "PR curve (recall: precision):";
-      for (std::size_t i = 0; i < r.pr_recall.size(); ++i)
-        text += fmt::format(" {:.2f}:{:.3f}", r.pr_recall[i], r.pr_precision[i]);
-      text += "\n";
-      std::printf("%s", text.c_str());
-    }
+    api::EvaluationOptions options;
+    options.classes = args->classes;
+    options.database = args->db;
+    options.matrix = args->matrix;
+    options.match = args->match;
+    if (!args->db.empty()) options.descriptor = parse_descriptor(args->descriptor);
+    Progress progress("matrix rows", 0);
+    const api::Evaluation evaluation = api::evaluate_retrieval(
+        options, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+    if (!args->db.empty()) progress.finish();
+    if (!args->pr_out.empty()) api::write_pr_tsv(evaluation.result, args->pr_out);
+    if (args->json) std::printf("%s\n", api::eval_json(options, evaluation).dump(2).c_str());
+    else print_eval(evaluation.result);
     std::fflush(stdout);
   };
 }

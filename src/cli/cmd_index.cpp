@@ -5,12 +5,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "api/api.h"
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "common/error.h"
-#include "common/timer.h"
-#include "db/database.h"
-#include "db/index.h"
 
 namespace topomatch::cli {
 
@@ -39,11 +36,10 @@ void add_index_command(CLI::App& app, Registry& registry) {
     IndexOptions options = args->options;
     options.build_mrg = args->descriptor != "d2";
     options.build_d2 = args->descriptor != "mrg";
-    std::vector<std::filesystem::path> inputs(args->inputs.begin(), args->inputs.end());
-    std::vector<std::filesystem::path> files = collect_model_files(inputs);
-    Database db = Database::open_for_writing(args->db, database_params(options), args->rebuild);
-    Progress progress("index", files.size());
-    IndexSummary s = index_files(db, files, options, [&](std::size_t done, std::size_t) { progress.update(done); });
+    const std::vector<std::filesystem::path> inputs(args->inputs.begin(), args->inputs.end());
+    Progress progress("index", 0);
+    const IndexSummary s = api::index_database(args->db, inputs, options, args->rebuild,
+                                               [&](std::size_t done, std::size_t total) { progress.update(done, total); });
     progress.finish();
     for (const IndexFailure& f : s.failures) std::fprintf(stderr, "topomatch: failed: %s\n", f.error.c_str());
     std::printf("%s", fmt::format("{}: indexed {}, skipped {}, failed {} of {} files in {:.1f} s\n", args->db,

@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
+#include "api/api.h"
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "reeb/mrg_io.h"
-#include "reeb/pipeline.h"
 
 namespace topomatch::cli {
 
@@ -24,7 +24,7 @@ void add_mrg_command(CLI::App& app, Registry& registry) {
   cmd->add_flag("--no-parts", args->no_parts, "Omit per-vertex mu_n and T-set triangles (smaller file)");
   add_pipeline_flags(*cmd, args->pipeline);
   registry[cmd] = [args] {
-    PipelineResult result = build_mrg_from_file(args->mesh, args->pipeline);
+    const PipelineResult result = api::build_model(args->mesh, args->pipeline);
     save_mrg(args->out, result.mrg, !args->no_parts);
     fmt::print("{}: {} R-nodes in {} levels -> {}\n", args->mesh, result.mrg.node_count(), result.mrg.rnum(),
                args->out);

@@ -9,7 +9,7 @@
 
 namespace topomatch::cli {
 
-/// Exit codes of the topomatch command (documented in docs/cli.md).
+/// Exit codes of the topomatch command (README.md, "Exit codes").
 enum ExitCode : int {
   exit_ok = 0,
   exit_failure = 1,       ///< the command ran but some inputs failed (e.g. index)

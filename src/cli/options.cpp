@@ -1,12 +1,8 @@
 #include "cli/options.h"
 
-#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
-
-#include "reeb/mrg_io.h"
 
 namespace topomatch::cli {
 
@@ -29,37 +25,9 @@ void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options) {
       ->capture_default_str();
 }
 
-bool is_mrg_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".tmrg" || ext == ".json") return true;
-  std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec) && looks_like_mrg_file(path);
+void add_descriptor_flag(CLI::App& cmd, std::string& descriptor, const std::string& help) {
+  cmd.add_option("--descriptor", descriptor, help)->check(CLI::IsMember({"mrg", "d2"}))->capture_default_str();
 }
-
-Mrg mrg_of(const std::string& path, const PipelineOptions& options) {
-  if (is_mrg_path(path)) return load_mrg(path);
-  return build_mrg_from_file(path, options).mrg;
-}
-
-nlohmann::json to_json(const StageTimes& times) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, ms] : times.stages) j[name] = ms;
-  return j;
-}
-
-nlohmann::json to_json(const MeshStats& s) {
-  return {{"vertices", s.vertices},
-          {"triangles", s.triangles},
-          {"vertices_resampled", s.vertices_resampled},
-          {"dropped_triangles", s.dropped_triangles},
-          {"welded_vertices", s.welded_vertices},
-          {"shortcut_edges", s.shortcut_edges},
-          {"base_vertices", s.base_vertices},
-          {"components", s.components},
-          {"area", s.area}};
-}
-
-nlohmann::json to_json(const MrgParams& p) { return nlohmann::json(mrg_params_to_json(p)); }
 
 Progress::Progress(std::string label, std::size_t total)
     : label_(std::move(label)),
@@ -67,6 +35,11 @@ Progress::Progress(std::string label, std::size_t total)
       enabled_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
+
+void Progress::update(std::size_t done, std::size_t total) {
+  total_ = total;
+  update(done);
+}
 
 void Progress::update(std::size_t done) {
   if (!enabled_) return;

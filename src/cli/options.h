@@ -1,17 +1,13 @@
 #pragma once
-// Command-line pieces several subcommands share: the pipeline's flags, JSON
-// output, progress on a terminal.
+// Command-line pieces several subcommands share: the pipeline's and the
+// descriptor's flags, progress on a terminal.
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstddef>
 #include <string>
 
-#include "common/timer.h"
-#include "db/index.h"  // model_name
-#include "reeb/mrg.h"
 #include "reeb/pipeline.h"
 
 namespace topomatch::cli {
@@ -20,21 +16,15 @@ namespace topomatch::cli {
 /// --denoise, each defaulting to the paper's values held in `options`.
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
 
-/// True if `path` names an MRG file (by extension .tmrg or .json, or by content).
-bool is_mrg_path(const std::string& path);
-
-/// The MRG of `path`: read if it is an MRG file, otherwise built with `options`.
-Mrg mrg_of(const std::string& path, const PipelineOptions& options);
-
-nlohmann::json to_json(const StageTimes& times);
-nlohmann::json to_json(const MeshStats& stats);
-nlohmann::json to_json(const MrgParams& params);  ///< reeb/mrg_io.h's mrg_params_to_json
+/// Adds --descriptor mrg|d2 (default: the value held in `descriptor`).
+void add_descriptor_flag(CLI::App& cmd, std::string& descriptor, const std::string& help);
 
 /// Prints "done/total, rate, time left" on stderr, only when stderr is a terminal.
 class Progress {
 public:
   Progress(std::string label, std::size_t total);
   void update(std::size_t done);
+  void update(std::size_t done, std::size_t total);
   void finish();
 
 private:

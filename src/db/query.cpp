@@ -29,19 +29,10 @@ Query resolve_query(const std::string& text, std::span<const Entry> entries, Des
   const std::filesystem::path path(text);
   if (std::filesystem::is_regular_file(path, ec)) {
     if (label) *label = text;
-    std::string ext = path.extension().string();
-    bool mrg_file = ext == ".tmrg" || ext == ".json" || looks_like_mrg_file(path);
-    if (mrg_file) {
+    if (is_mrg_file(path)) {
       if (descriptor != Descriptor::mrg)
         throw InputError(fmt::format("{}: an MRG file can only be searched with --descriptor mrg", text));
-      Mrg mrg = load_mrg(path);
-      if (!(mrg.params == params.mrg))
-        throw InputError(fmt::format("{}: MRG built with other parameters than the database's (rnum {} vs {}, "
-                                     "denoise {} vs {})",
-                                     text, mrg.params.rnum, params.mrg.rnum, mrg.params.denoise, params.mrg.denoise));
-      q.mrg.emplace(mrg, text);
-      q.sums = range_sums(*q.mrg);
-      return q;
+      return query_from_mrg(load_mrg(path), descriptor, params, text);
     }
     if (descriptor == Descriptor::mrg) {
       PipelineResult built = build_mrg_from_file(path, database_pipeline_options(params.mrg));
@@ -66,6 +57,37 @@ Query resolve_query(const std::string& text, std::span<const Entry> entries, Des
   q.mrg = named[0]->mrg;
   q.sums = named[0]->sums;
   q.d2 = named[0]->d2;
+  return q;
+}
+
+Query query_from_mrg(const Mrg& mrg, Descriptor descriptor, const DatabaseParams& params, const std::string& what) {
+  if (descriptor != Descriptor::mrg)
+    throw InputError(fmt::format("{}: an MRG can only be searched with the MRG descriptor", what));
+  if (!(mrg.params == params.mrg))
+    throw InputError(fmt::format("{}: MRG built with other parameters than the database's (rnum {} vs {}, "
+                                 "denoise {} vs {})",
+                                 what, mrg.params.rnum, params.mrg.rnum, mrg.params.denoise, params.mrg.denoise));
+  Query q;
+  q.mrg.emplace(mrg, what);
+  q.sums = range_sums(*q.mrg);
+  return q;
+}
+
+Query query_from_mesh(const TriMesh& mesh, Descriptor descriptor, const DatabaseParams& params,
+                      const std::string& what) {
+  Query q;
+  if (descriptor == Descriptor::mrg) {
+    PipelineResult built;
+    try {
+      built = build_mrg_from_mesh(mesh, database_pipeline_options(params.mrg));
+    } catch (const InputError& e) {
+      throw InputError(what + ": " + e.what());
+    }
+    q.mrg.emplace(built.mrg, what);
+    q.sums = range_sums(*q.mrg);
+  } else {
+    q.d2 = d2_histogram(mesh, params.d2, what);
+  }
   return q;
 }
 

@@ -24,4 +24,14 @@ namespace topomatch {
 Query resolve_query(const std::string& text, std::span<const Entry> entries, Descriptor descriptor,
                     const DatabaseParams& params, std::string* label = nullptr);
 
+/// The query of an MRG (MRG descriptor only; its params must equal the
+/// database's). Throws InputError naming `what` otherwise.
+Query query_from_mrg(const Mrg& mrg, Descriptor descriptor, const DatabaseParams& params, const std::string& what);
+
+/// The query of a mesh: its MRG or D2 descriptor built with the database's
+/// parameters. Throws InputError naming `what` if the mesh is unusable,
+/// DatabaseError as resolve_query.
+Query query_from_mesh(const TriMesh& mesh, Descriptor descriptor, const DatabaseParams& params,
+                      const std::string& what);
+
 }  // namespace topomatch

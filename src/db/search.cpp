@@ -139,28 +139,22 @@ SearchResult search(const Query& query, std::span<const Entry> entries, Descript
   return top_k(names, bounds, sim, options.k, options.batch);
 }
 
-SimilarityMatrix similarity_matrix(std::span<const Entry> entries, Descriptor descriptor, const MatchOptions& options,
-                                   const std::function<void(std::size_t, std::size_t)>& progress) {
-  const std::size_t n = entries.size();
-  for (const Entry& e : entries) {
-    require_descriptor(e, descriptor);
-    if (descriptor == Descriptor::mrg && e.mrg->rnum() != entries[0].mrg->rnum())
-      throw InputError(fmt::format("model '{}' has rnum {} but '{}' has rnum {}", e.name, e.mrg->rnum(),
-                                   entries[0].name, entries[0].mrg->rnum()));
-  }
+namespace {
+
+// Every unordered pair (i, j >= i) once, in parallel, mirrored.
+SimilarityMatrix all_pairs(std::vector<std::string> names, const std::function<double(std::size_t, std::size_t)>& sim,
+                           const std::function<void(std::size_t, std::size_t)>& progress) {
+  const std::size_t n = names.size();
   SimilarityMatrix m;
-  for (const Entry& e : entries) m.names.push_back(e.name);
+  m.names = std::move(names);
   m.values.assign(n * n, 0.0);
-  tbb::enumerable_thread_specific<MatchScratch> scratch;
   std::size_t done = 0;  // guarded by progress_mutex
   std::mutex progress_mutex;
   // Row i computes j >= i; rows are uneven, so let TBB split finely.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& rows) {
     for (std::size_t i = rows.begin(); i != rows.end(); ++i) {
       for (std::size_t j = i; j < n; ++j) {
-        double s = descriptor == Descriptor::mrg
-                       ? similarity(*entries[i].mrg, *entries[j].mrg, options, scratch.local())
-                       : d2_similarity(entries[i].d2, entries[j].d2);
+        const double s = sim(i, j);
         m.at(i, j) = s;
         m.at(j, i) = s;
       }
@@ -171,6 +165,39 @@ SimilarityMatrix similarity_matrix(std::span<const Entry> entries, Descriptor de
     }
   });
   return m;
+}
+
+}  // namespace
+
+SimilarityMatrix similarity_matrix(std::span<const Entry> entries, Descriptor descriptor, const MatchOptions& options,
+                                   const std::function<void(std::size_t, std::size_t)>& progress) {
+  for (const Entry& e : entries) {
+    require_descriptor(e, descriptor);
+    if (descriptor == Descriptor::mrg && e.mrg->rnum() != entries[0].mrg->rnum())
+      throw InputError(fmt::format("model '{}' has rnum {} but '{}' has rnum {}", e.name, e.mrg->rnum(),
+                                   entries[0].name, entries[0].mrg->rnum()));
+  }
+  std::vector<std::string> names;
+  for (const Entry& e : entries) names.push_back(e.name);
+  tbb::enumerable_thread_specific<MatchScratch> scratch;
+  return all_pairs(
+      std::move(names),
+      [&](std::size_t i, std::size_t j) {
+        return descriptor == Descriptor::mrg ? similarity(*entries[i].mrg, *entries[j].mrg, options, scratch.local())
+                                             : d2_similarity(entries[i].d2, entries[j].d2);
+      },
+      progress);
+}
+
+SimilarityMatrix similarity_matrix(std::span<const PreparedMrg> mrgs, std::vector<std::string> names,
+                                   const MatchOptions& options,
+                                   const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (names.size() != mrgs.size())
+    throw InputError(fmt::format("similarity_matrix: {} names for {} MRGs", names.size(), mrgs.size()));
+  tbb::enumerable_thread_specific<MatchScratch> scratch;
+  return all_pairs(
+      std::move(names),
+      [&](std::size_t i, std::size_t j) { return similarity(mrgs[i], mrgs[j], options, scratch.local()); }, progress);
 }
 
 }  // namespace topomatch

@@ -107,4 +107,10 @@ SimilarityMatrix similarity_matrix(std::span<const Entry> entries, Descriptor de
                                    const MatchOptions& options = {},
                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+/// The same for MRGs outside a database; row i is named names[i]
+/// (names.size() == mrgs.size()). Throws what match() throws.
+SimilarityMatrix similarity_matrix(std::span<const PreparedMrg> mrgs, std::vector<std::string> names,
+                                   const MatchOptions& options = {},
+                                   const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 }  // namespace topomatch

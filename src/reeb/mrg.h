@@ -80,6 +80,22 @@ struct MeshStats {
   friend bool operator==(const MeshStats&, const MeshStats&) = default;
 };
 
+/// Calls f(name, field) for every field of MeshStats (const or not) in
+/// declaration order; the names are the JSON keys and database columns.
+/// The one list of MeshStats fields: readers, writers and printers iterate it.
+template <class Stats, class F>
+void for_each_field(Stats& s, F&& f) {
+  f("vertices", s.vertices);
+  f("triangles", s.triangles);
+  f("vertices_resampled", s.vertices_resampled);
+  f("dropped_triangles", s.dropped_triangles);
+  f("welded_vertices", s.welded_vertices);
+  f("shortcut_edges", s.shortcut_edges);
+  f("base_vertices", s.base_vertices);
+  f("components", s.components);
+  f("area", s.area);
+}
+
 /// A Multiresolutional Reeb Graph.
 ///
 /// Invariants (checked by validate_mrg):

@@ -66,4 +66,8 @@ Mrg load_mrg(const std::filesystem::path& path);
 /// object whose first key is "format": "topomatch-mrg". Never throws.
 bool looks_like_mrg_file(const std::filesystem::path& path);
 
+/// True if `path` names an MRG file: its extension is .tmrg or .json, or it
+/// is a regular file that looks_like_mrg_file. Never throws.
+bool is_mrg_file(const std::filesystem::path& path);
+
 }  // namespace topomatch

@@ -1,0 +1,233 @@
+#pragma once
+// The library's front door: one free function per task that a front end (the
+// command line, an HTTP search service, a Python module) offers. Each takes
+// plain inputs and an Options struct whose defaults are the paper's, returns
+// values, and throws InputError (bad input: names the file and the reason) or
+// DatabaseError (common/error.h). A front end only parses its input, calls one
+// of these and prints the result (JSON forms: api/json.h).
+//
+// Layer: above render, db and match; below the front ends (docs/design.md).
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/timer.h"
+#include "db/database.h"
+#include "db/eval.h"
+#include "db/index.h"
+#include "db/matrix.h"
+#include "db/search.h"
+#include "match/correspond.h"
+#include "match/match.h"
+#include "mesh/mesh.h"
+#include "reeb/mrg.h"
+#include "reeb/pipeline.h"
+#include "reeb/summary.h"
+#include "render/image.h"
+#include "render/plot.h"
+#include "render/render.h"
+
+namespace topomatch::api {
+
+/// progress(done, total). Where a function runs in parallel it says whether
+/// the callback may be called from worker threads.
+using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
+
+// ---------------------------------------------------------------- models
+
+/// The MRG of a mesh file (any supported format, optionally .gz) with the
+/// mesh it describes (PipelineResult). Same as reeb's build_mrg_from_file.
+PipelineResult build_model(const std::filesystem::path& mesh_file, const PipelineOptions& options = {});
+
+/// The MRG of a mesh given as arrays: `xyz` holds 3 coordinates per vertex,
+/// `triangles` 3 vertex indices per triangle. Throws InputError if a size is
+/// not a multiple of 3, an index is out of range, or the mesh has no usable
+/// triangle.
+PipelineResult build_model(std::span<const double> xyz, std::span<const std::uint32_t> triangles,
+                           const PipelineOptions& options = {});
+
+/// The MRG of `path`: read if it is an MRG file (is_mrg_file), otherwise
+/// built from the mesh with `options`.
+Mrg load_model(const std::string& path, const PipelineOptions& options = {});
+
+/// load_model of every path, in parallel. If any fails, throws InputError with
+/// the message of the first failing path (in input order). `progress` is
+/// called from worker threads with the number of models finished.
+std::vector<Mrg> load_models(std::span<const std::string> paths, const PipelineOptions& options = {},
+                             const ProgressFn& progress = {});
+
+/// What `topomatch info` reports about one model.
+struct ModelInfo {
+  Mrg mrg;
+  std::vector<LevelSummary> levels;  ///< level_summaries(mrg)
+  StageTimes times;                  ///< load (MRG file) or the pipeline's stages, then "total"
+};
+
+/// The model of `path` (MRG file or mesh, as load_model) with its level
+/// summaries and the time of each stage.
+ModelInfo model_info(const std::string& path, const PipelineOptions& options = {});
+
+// ---------------------------------------------------------------- comparing
+
+/// SIM of two models with the matched R-node pairs (section 5).
+MatchResult compare(const Mrg& a, const Mrg& b, const MatchOptions& options = {});
+
+/// The similarity matrix of `mrgs` (each unordered pair matched once, in
+/// parallel); row and column i are named names[i]. Throws InputError if the
+/// sizes differ or an MRG is malformed (naming whats[i] if given, else names[i]).
+SimilarityMatrix compare_all(std::span<const Mrg> mrgs, const std::vector<std::string>& names,
+                             const MatchOptions& options = {}, const std::vector<std::string>& whats = {});
+
+// ---------------------------------------------------------------- building a database
+
+/// Adds the mesh files among `inputs` (files as given, folders searched
+/// recursively: db/index.h's collect_model_files) to the database at
+/// `database`, created if needed; with `rebuild`, a database made with other
+/// parameters is emptied first. `progress` gets files done, on the calling thread.
+IndexSummary index_database(const std::filesystem::path& database, const std::vector<std::filesystem::path>& inputs,
+                            const IndexOptions& options = {}, bool rebuild = false, const ProgressFn& progress = {});
+
+// ---------------------------------------------------------------- searching a database
+
+struct DatabaseSearchOptions {
+  std::filesystem::path database = default_database_name;
+  Descriptor descriptor = Descriptor::mrg;
+  SearchOptions search;  ///< k, pruning by the SIM upper bound, matcher options
+};
+
+/// A finished search: the entries searched, the hits (indices into entries)
+/// and where the time went.
+struct DatabaseSearch {
+  std::vector<Entry> entries;
+  std::size_t models_without_descriptor = 0;
+  std::string query_label;  ///< the file path, or "name (path)" for a model of the database
+  SearchResult result;
+  double load_ms = 0, query_ms = 0, search_ms = 0;
+
+  const Entry& entry(const SearchHit& hit) const { return entries[hit.entry]; }
+};
+
+/// Top-k of a query given as text: a mesh file, an MRG file or the name of a
+/// model in the database (db/query.h's resolve_query).
+DatabaseSearch search_database(const std::string& query, const DatabaseSearchOptions& options = {});
+/// Top-k of an MRG built with the database's parameters (InputError otherwise).
+DatabaseSearch search_database(const Mrg& query, const DatabaseSearchOptions& options = {});
+/// Top-k of a mesh: its descriptor is built with the database's parameters.
+DatabaseSearch search_database(const TriMesh& query, const DatabaseSearchOptions& options = {});
+
+// ---------------------------------------------------------------- matrix and evaluation
+
+/// The entries of `db` holding `descriptor`, checked to have unique names
+/// (matrix rows and .cla ids are names). Throws InputError naming both files
+/// of a repeated name, or if no model has the descriptor.
+std::vector<Entry> entries_with_unique_names(const Database& db, Descriptor descriptor);
+
+/// All-pairs similarity of the models of a database. `progress` gets rows
+/// finished, serialised.
+SimilarityMatrix database_matrix(const std::filesystem::path& database, Descriptor descriptor,
+                                 const MatchOptions& options = {}, const ProgressFn& progress = {});
+
+/// Where the similarities of an evaluation come from: a matrix TSV, or a
+/// database whose all-pairs matrix is computed.
+struct EvaluationOptions {
+  std::filesystem::path classes;   ///< PSB .cla classification (required)
+  std::filesystem::path matrix;    ///< matrix TSV; or
+  std::filesystem::path database;  ///< a database (exactly one of the two)
+  Descriptor descriptor = Descriptor::mrg;  ///< with a database
+  MatchOptions match;                       ///< with a database and the MRG descriptor
+  EvalOptions eval;
+};
+
+struct Evaluation {
+  EvalResult result;
+  std::size_t models = 0;  ///< size of the matrix evaluated
+};
+
+/// PSB retrieval statistics (db/eval.h) of a matrix or a database. Throws
+/// InputError unless exactly one of matrix and database is given.
+Evaluation evaluate_retrieval(const EvaluationOptions& options, const ProgressFn& progress = {});
+
+/// The PR curve of `result` as "recall<TAB>precision" rows under a header,
+/// written to `path`. Throws InputError naming the file if it cannot be written.
+void write_pr_tsv(const EvalResult& result, const std::filesystem::path& path);
+
+// ---------------------------------------------------------------- pictures (docs/rendering.md)
+
+/// mu_n on a mesh with the K - 1 inner boundaries of `contours` equal ranges.
+Image picture_mu(const std::filesystem::path& mesh_file, std::uint32_t contours, const RenderOptions& view,
+                 const PipelineOptions& pipeline = {});
+
+/// One MRG level (0 = coarsest) over its mesh. Throws InputError before any
+/// work if the level does not exist for pipeline.rnum.
+Image picture_mrg(const std::filesystem::path& mesh_file, std::uint32_t level, const RenderOptions& view,
+                  const PipelineOptions& pipeline = {});
+
+/// Two meshes side by side, corresponding parts (section 6.1) in the same
+/// colour, captioned with their names, SIM and the number of parts.
+Image picture_parts(const std::filesystem::path& a, const std::filesystem::path& b, const RenderOptions& view,
+                    const PipelineOptions& pipeline = {}, const MatchOptions& match = {});
+
+/// A triangle's part id for render_correspondence: the index of the first
+/// corresponding pair holding it (its R side if r_side), -1 if none.
+std::vector<std::int32_t> part_ids(std::size_t triangles, const std::vector<PartPair>& pairs, bool r_side);
+
+/// What a search sheet shows: the query and its results from a database
+/// search or from a result list.
+struct SheetPictureOptions {
+  std::string query;              ///< mesh file, or (with a database) a model name
+  std::filesystem::path database; ///< search this database; or
+  std::filesystem::path list;     ///< read results from a TSV of mesh paths and similarities (read_result_list)
+  Descriptor descriptor = Descriptor::mrg;  ///< with a database
+  std::size_t k = 8;
+  /// Layout; view.width and view.height give the whole picture, and
+  /// thumbnail_size is chosen as the largest that fits (largest_thumbnail).
+  SheetOptions sheet;
+};
+
+Image picture_sheet(const SheetPictureOptions& options);
+
+/// Up to `k` (mesh path, similarity) rows of a TSV list; blank lines and lines
+/// starting with '#' are skipped. Throws InputError naming the file and line.
+std::vector<std::pair<std::string, double>> read_result_list(const std::filesystem::path& path, std::size_t k);
+
+/// The largest thumbnail size in [16, 2048] for which a sheet of `results`
+/// fits options.view.width x options.view.height. Throws InputError if none does.
+int largest_thumbnail(std::size_t results, SheetOptions options);
+
+/// A similarity matrix reordered for drawing: by class (in .cla order, then
+/// model order within the class), unclassified models last by name.
+struct ClassOrderedMatrix {
+  std::vector<std::vector<double>> values;
+  std::vector<std::string> names;
+  std::vector<std::string> classes;  ///< empty without a classification; "(unclassified)" for the rest
+};
+
+ClassOrderedMatrix order_by_class(const SimilarityMatrix& matrix, const Classification* classes);
+
+struct MatrixPictureOptions {
+  std::filesystem::path matrix;    ///< a matrix TSV; or
+  std::filesystem::path database;  ///< a database whose all-pairs matrix is drawn
+  Descriptor descriptor = Descriptor::mrg;
+  std::filesystem::path classes;   ///< optional .cla: order by class, draw dividers
+  MatrixOptions picture;
+};
+
+Image picture_matrix(const MatrixPictureOptions& options);
+
+/// Points of a PR curve from `topomatch eval --json` output ("pr": {"recall":
+/// [...], "precision": [...]} or "pr": [{"recall": r, "precision": p}, ...])
+/// or from its --pr-out TSV ("recall<TAB>precision" rows). The label is the
+/// file's model name, with " (descriptor)" when the JSON names one.
+PrCurve read_pr_curve(const std::filesystem::path& path);
+
+/// PR curves of eval outputs; `labels` empty or one per input.
+Image picture_pr(const std::vector<std::string>& inputs, const std::vector<std::string>& labels,
+                 const PrOptions& options);
+
+}  // namespace topomatch::api

@@ -1,0 +1,23 @@
+// Comparing models: SIM with pairs, the matrix of several.
+
+#include <fmt/format.h>
+
+#include "api/api.h"
+#include "common/error.h"
+#include "match/prepared.h"
+
+namespace topomatch::api {
+
+MatchResult compare(const Mrg& a, const Mrg& b, const MatchOptions& options) { return match(a, b, options); }
+
+SimilarityMatrix compare_all(std::span<const Mrg> mrgs, const std::vector<std::string>& names,
+                             const MatchOptions& options, const std::vector<std::string>& whats) {
+  if (names.size() != mrgs.size() || (!whats.empty() && whats.size() != mrgs.size()))
+    throw InputError(fmt::format("compare: {} names for {} MRGs", names.size(), mrgs.size()));
+  std::vector<PreparedMrg> prepared;
+  prepared.reserve(mrgs.size());
+  for (std::size_t i = 0; i < mrgs.size(); ++i) prepared.emplace_back(mrgs[i], whats.empty() ? names[i] : whats[i]);
+  return similarity_matrix(prepared, names, options);
+}
+
+}  // namespace topomatch::api

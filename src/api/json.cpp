@@ -1,0 +1,107 @@
+#include "api/json.h"
+
+#include "reeb/mrg_io.h"
+
+namespace topomatch::api {
+namespace {
+
+nlohmann::json ids_json(const std::vector<NodeId>& ids) {
+  nlohmann::json list = nlohmann::json::array();
+  for (NodeId id : ids) list.push_back(id.value);
+  return list;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const StageTimes& times) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, ms] : times.stages) j[name] = ms;
+  return j;
+}
+
+nlohmann::json to_json(const MeshStats& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for_each_field(s, [&](const char* name, const auto& value) { j[name] = value; });
+  return j;
+}
+
+nlohmann::json to_json(const MrgParams& p) { return nlohmann::json(mrg_params_to_json(p)); }
+
+nlohmann::json to_json(const RetrievalStats& s) {
+  return {{"queries", s.queries}, {"nn", s.nn}, {"ft", s.ft}, {"st", s.st}, {"e", s.e}, {"dcg", s.dcg}, {"map", s.map}};
+}
+
+nlohmann::json info_json(const std::string& input, const ModelInfo& info) {
+  const Mrg& mrg = info.mrg;
+  nlohmann::json out = to_json(mrg.stats);
+  out["input"] = input;
+  out["params"] = to_json(mrg.params);
+  out["nodes"] = mrg.node_count();
+  out["cross_level_edges"] = mrg.cross_edges.size();
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t l = 0; l < info.levels.size(); ++l) {
+    const LevelSummary& s = info.levels[l];
+    list.push_back({{"level", l},
+                    {"nodes", s.nodes},
+                    {"edges", s.edges},
+                    {"components", s.components},
+                    {"cycle_rank", s.cycle_rank()}});
+  }
+  out["levels"] = std::move(list);
+  out["time_ms"] = to_json(info.times);
+  return out;
+}
+
+nlohmann::json compare_json(const std::string& a, const std::string& b, const MatchResult& result, bool pairs) {
+  nlohmann::json out = {{"a", a}, {"b", b}, {"similarity", result.similarity},
+                        {"matches", result.stats.matches}, {"boundary_set_matches", result.stats.set_matches}};
+  if (pairs) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const MatchedPair& p : result.pairs)
+      list.push_back({{"level", p.level}, {"a", ids_json(p.r_nodes)}, {"b", ids_json(p.s_nodes)}, {"sim", p.sim}});
+    out["pairs"] = std::move(list);
+  }
+  return out;
+}
+
+nlohmann::json search_json(const std::string& query, const DatabaseSearchOptions& options,
+                           const DatabaseSearch& s) {
+  nlohmann::json results = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.result.hits.size(); ++i) {
+    const Entry& e = s.entry(s.result.hits[i]);
+    results.push_back({{"rank", i + 1}, {"name", e.name}, {"similarity", s.result.hits[i].similarity}, {"path", e.path}});
+  }
+  return {{"query", query},
+          {"database", options.database.string()},
+          {"descriptor", descriptor_name(options.descriptor)},
+          {"k", options.search.k},
+          {"models", s.entries.size()},
+          {"models_without_descriptor", s.models_without_descriptor},
+          {"comparisons", s.result.comparisons},
+          {"saved", s.result.saved},
+          {"time_ms", {{"load", s.load_ms}, {"query", s.query_ms}, {"search", s.search_ms}}},
+          {"results", std::move(results)}};
+}
+
+nlohmann::json eval_json(const EvaluationOptions& options, const Evaluation& evaluation) {
+  const EvalResult& r = evaluation.result;
+  nlohmann::json out = to_json(r.overall);
+  const bool from_matrix = !options.matrix.empty();
+  out["source"] = from_matrix ? options.matrix.string() : options.database.string();
+  if (!from_matrix) out["descriptor"] = descriptor_name(options.descriptor);
+  out["classes"] = options.classes.string();
+  out["models"] = evaluation.models;
+  out["ignored_models"] = r.ignored_models;
+  out["singleton_queries"] = r.singleton_queries;
+  nlohmann::json per_class = nlohmann::json::array();
+  for (std::size_t c = 0; c < r.class_names.size(); ++c) {
+    nlohmann::json j = to_json(r.per_class[c]);
+    j["class"] = r.class_names[c];
+    per_class.push_back(std::move(j));
+  }
+  out["per_class"] = std::move(per_class);
+  out["pr"] = {{"recall", r.pr_recall}, {"precision", r.pr_precision}};
+  return out;
+}
+
+}  // namespace topomatch::api

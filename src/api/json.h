@@ -1,0 +1,36 @@
+#pragma once
+// JSON forms of the API's results, as `topomatch ... --json` prints them and
+// as an HTTP service would send them. Field names are part of the interface
+// (docs/database.md, docs/retrieval.md).
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "api/api.h"
+
+namespace topomatch::api {
+
+nlohmann::json to_json(const StageTimes& times);  ///< {"stage": ms, ...} in stage order
+nlohmann::json to_json(const MeshStats& stats);
+nlohmann::json to_json(const MrgParams& params);  ///< reeb/mrg_io.h's mrg_params_to_json
+nlohmann::json to_json(const RetrievalStats& stats);
+
+/// `info --json`: the mesh statistics, "input", "params", "nodes",
+/// "cross_level_edges", "levels" (nodes, edges, components, cycle_rank) and "time_ms".
+nlohmann::json info_json(const std::string& input, const ModelInfo& info);
+
+/// `compare --json`: "a", "b", "similarity", "matches", "boundary_set_matches",
+/// and with `pairs` the matched R-node pairs (level, a, b, sim).
+nlohmann::json compare_json(const std::string& a, const std::string& b, const MatchResult& result, bool pairs);
+
+/// `search --json`: the query, the database, the descriptor, k, counts,
+/// times and the ranked results (rank, name, similarity, path).
+nlohmann::json search_json(const std::string& query, const DatabaseSearchOptions& options,
+                           const DatabaseSearch& search);
+
+/// `eval --json`: the overall statistics, "source", "descriptor" (with a
+/// database), "classes", counts, "per_class" and "pr".
+nlohmann::json eval_json(const EvaluationOptions& options, const Evaluation& evaluation);
+
+}  // namespace topomatch::api

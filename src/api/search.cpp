@@ -1,0 +1,97 @@
+// Searching a database; the all-pairs matrix; retrieval evaluation.
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <map>
+
+#include "api/api.h"
+#include "common/error.h"
+#include "db/query.h"
+
+namespace topomatch::api {
+namespace {
+
+template <class MakeQuery>
+DatabaseSearch run_search(const DatabaseSearchOptions& options, MakeQuery make_query) {
+  Stopwatch watch;
+  Database db = Database::open(options.database);
+  DatabaseSearch out;
+  out.entries = db.load_entries(options.descriptor, &out.models_without_descriptor);
+  out.load_ms = watch.lap();
+  const Query query = make_query(db, out);
+  out.query_ms = watch.lap();
+  out.result = search(query, out.entries, options.descriptor, options.search);
+  out.search_ms = watch.lap();
+  return out;
+}
+
+}  // namespace
+
+IndexSummary index_database(const std::filesystem::path& database, const std::vector<std::filesystem::path>& inputs,
+                            const IndexOptions& options, bool rebuild, const ProgressFn& progress) {
+  const std::vector<std::filesystem::path> files = collect_model_files(inputs);
+  Database db = Database::open_for_writing(database, database_params(options), rebuild);
+  return index_files(db, files, options, progress);
+}
+
+DatabaseSearch search_database(const std::string& query, const DatabaseSearchOptions& options) {
+  return run_search(options, [&](const Database& db, DatabaseSearch& out) {
+    return resolve_query(query, out.entries, options.descriptor, db.params(), &out.query_label);
+  });
+}
+
+DatabaseSearch search_database(const Mrg& query, const DatabaseSearchOptions& options) {
+  return run_search(options, [&](const Database& db, DatabaseSearch& out) {
+    out.query_label = "MRG";
+    return query_from_mrg(query, options.descriptor, db.params(), out.query_label);
+  });
+}
+
+DatabaseSearch search_database(const TriMesh& query, const DatabaseSearchOptions& options) {
+  return run_search(options, [&](const Database& db, DatabaseSearch& out) {
+    out.query_label = "mesh";
+    return query_from_mesh(query, options.descriptor, db.params(), out.query_label);
+  });
+}
+
+std::vector<Entry> entries_with_unique_names(const Database& db, Descriptor descriptor) {
+  std::vector<Entry> entries = db.load_entries(descriptor);
+  std::map<std::string, const Entry*> seen;
+  for (const Entry& e : entries) {
+    auto [it, inserted] = seen.emplace(e.name, &e);
+    if (!inserted)
+      throw InputError(fmt::format("{}: model name '{}' is used by two files ({} and {}); matrix rows need unique names",
+                                   db.path().string(), e.name, it->second->path, e.path));
+  }
+  if (entries.empty())
+    throw InputError(fmt::format("{}: no model with a {} descriptor", db.path().string(), descriptor_name(descriptor)));
+  return entries;
+}
+
+SimilarityMatrix database_matrix(const std::filesystem::path& database, Descriptor descriptor,
+                                 const MatchOptions& options, const ProgressFn& progress) {
+  Database db = Database::open(database);
+  const std::vector<Entry> entries = entries_with_unique_names(db, descriptor);
+  return similarity_matrix(entries, descriptor, options, progress);
+}
+
+Evaluation evaluate_retrieval(const EvaluationOptions& options, const ProgressFn& progress) {
+  if (options.database.empty() == options.matrix.empty())
+    throw InputError("evaluation needs one of a database or a matrix");
+  const Classification cla = read_cla(options.classes);
+  const SimilarityMatrix m = options.matrix.empty()
+                                 ? database_matrix(options.database, options.descriptor, options.match, progress)
+                                 : read_matrix_tsv(options.matrix);
+  return {evaluate(m, cla, options.eval), m.size()};
+}
+
+void write_pr_tsv(const EvalResult& r, const std::filesystem::path& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(fmt::format("{}: cannot open for writing", path.string()));
+  out << "recall\tprecision\n";
+  for (std::size_t i = 0; i < r.pr_recall.size(); ++i) out << fmt::format("{}\t{}\n", r.pr_recall[i], r.pr_precision[i]);
+  if (!out) throw InputError(fmt::format("{}: write failed", path.string()));
+}
+
+}  // namespace topomatch::api
