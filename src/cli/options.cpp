@@ -3,26 +3,22 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <type_traits>
 
 namespace topomatch::cli {
 
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options) {
-  cmd.add_option("--rnum", options.rnum, "Resolution number: levels of the MRG, 2^(rnum-1) finest ranges")
-      ->check(CLI::Range(1u, 16u))
-      ->capture_default_str();
-  cmd.add_option("--base-radius", options.base_radius_factor,
-                 "Base vertex radius factor f: r = sqrt(f * area)")
-      ->check(CLI::Range(1e-6, 1.0))
-      ->capture_default_str();
-  cmd.add_flag("!--no-resample", options.resample, "Do not split edges longer than p");
-  cmd.add_option("--resample-factor", options.resample_factor, "Resampling threshold p = factor * r")
-      ->check(CLI::Range(0.01, 100.0))
-      ->capture_default_str();
-  cmd.add_flag("!--no-shortcuts", options.shortcut_edges, "Do not add short-cut edges (Figure 6)");
-  cmd.add_option("--denoise", options.denoise,
-                 "Denoise before resampling (not in the paper): curvature flow with length scale X * r; 0 = off")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+  for_each_param(options, [&](const ParamSpec& spec, auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    const std::string flag(spec.flag), help(spec.help);
+    if constexpr (std::is_same_v<T, bool>) {
+      cmd.add_flag("!" + flag, field, help);
+    } else {
+      cmd.add_option(flag, field, help)
+          ->check(CLI::Range(static_cast<T>(spec.min), static_cast<T>(spec.max)))
+          ->capture_default_str();
+    }
+  });
 }
 
 void add_descriptor_flag(CLI::App& cmd, std::string& descriptor, const std::string& help) {

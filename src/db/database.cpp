@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
+
+#include <type_traits>
 #include <tbb/parallel_for.h>
 
 #include <cstring>
@@ -330,16 +332,11 @@ void insert(Statement& s, const ModelRecord& r) {
   s.bind(5, std::string(r.ok ? "ok" : "failed"));
   if (r.ok) s.bind_null(6);
   else s.bind(6, r.error);
-  const MeshStats& st = r.stats;
-  s.bind(7, std::int64_t(st.vertices));
-  s.bind(8, std::int64_t(st.triangles));
-  s.bind(9, std::int64_t(st.vertices_resampled));
-  s.bind(10, std::int64_t(st.dropped_triangles));
-  s.bind(11, std::int64_t(st.welded_vertices));
-  s.bind(12, std::int64_t(st.shortcut_edges));
-  s.bind(13, std::int64_t(st.base_vertices));
-  s.bind(14, std::int64_t(st.components));
-  s.bind(15, st.area);
+  int column = 7;  // the MeshStats columns, in field order
+  for_each_field(r.stats, [&](const char*, const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) s.bind(column++, v);
+    else s.bind(column++, std::int64_t(v));
+  });
   s.bind(16, std::int64_t(r.rnodes));
   s.bind_blob(17, r.mrg.data(), r.mrg.size());
   s.bind_blob(18, r.d2.data(), r.d2.size());
@@ -381,15 +378,11 @@ std::vector<ModelRecord> Database::records(bool with_blobs) const {
     r.size = std::uint64_t(s.integer(3));
     r.ok = s.text(4) == "ok";
     r.error = s.text(5);
-    r.stats.vertices = std::uint64_t(s.integer(6));
-    r.stats.triangles = std::uint64_t(s.integer(7));
-    r.stats.vertices_resampled = std::uint64_t(s.integer(8));
-    r.stats.dropped_triangles = std::uint64_t(s.integer(9));
-    r.stats.welded_vertices = std::uint64_t(s.integer(10));
-    r.stats.shortcut_edges = std::uint64_t(s.integer(11));
-    r.stats.base_vertices = std::uint64_t(s.integer(12));
-    r.stats.components = std::uint64_t(s.integer(13));
-    r.stats.area = s.real(14);
+    int column = 6;  // the MeshStats columns, in field order
+    for_each_field(r.stats, [&](const char*, auto& v) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) v = s.real(column++);
+      else v = std::uint64_t(s.integer(column++));
+    });
     r.rnodes = std::uint64_t(s.integer(15));
     if (with_blobs) {
       r.mrg = s.blob<std::byte>(16);

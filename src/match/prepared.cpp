@@ -55,7 +55,7 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 
 PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) {
   rnum_ = mrg.params.rnum;
-  if (rnum_ < 1 || rnum_ > 31) fail(what, fmt::format("rnum {} outside [1, 31]", rnum_));
+  if (rnum_ < 1 || rnum_ > max_rnum) fail(what, fmt::format("rnum {} outside [1, {}]", rnum_, max_rnum));
   if (mrg.nodes.size() >= none) fail(what, "too many R-nodes");
   const auto n = static_cast<std::uint32_t>(mrg.nodes.size());
   if (mrg.level_offsets.size() != rnum_ + 1u)

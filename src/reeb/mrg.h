@@ -12,8 +12,9 @@
 namespace topomatch {
 
 /// Largest supported resolution number: the finest level has 2^(max_rnum - 1)
-/// mu_n-ranges. Builders and readers reject larger rnum.
-inline constexpr std::uint32_t max_rnum = 20;
+/// mu_n-ranges. The one limit: the pipeline, the builder, the readers, the
+/// matcher and every front end reject larger rnum (reeb/params.h).
+inline constexpr std::uint32_t max_rnum = 16;
 
 struct RNodeTag;
 /// Index of an R-node in Mrg::nodes.
@@ -55,14 +56,18 @@ struct REdge {
   friend bool operator==(const REdge&, const REdge&) = default;
 };
 
-/// Parameters an MRG was built with; two MRGs are comparable only if equal.
+/// Every parameter of MRG construction, recorded in each MRG built with it;
+/// two MRGs are comparable only if equal. The defaults are the paper's
+/// configuration; flags, JSON keys, ranges and help: reeb/params.h.
 struct MrgParams {
-  std::uint32_t rnum = 7;
-  double base_radius_factor = 0.005;  ///< r = sqrt(factor * area(S))
-  bool resample = true;
-  double resample_factor = 0.0;       ///< p = factor * r; recorded by the pipeline
-  bool shortcut_edges = true;
-  double denoise = 0.0;               ///< denoising scale / r before resampling; 0 = off (not in the paper)
+  std::uint32_t rnum = 7;             ///< resolution number (section 6): K = 2^(rnum-1) finest ranges
+  double base_radius_factor = 0.005;  ///< r = sqrt(factor * area(S)) (section 4.1)
+  bool resample = true;               ///< split edges longer than p (section 4.1, Figure 5)
+  double resample_factor = 0.25;      ///< p = factor * r (docs/preprocessing.md); recorded as 0 without resampling
+  bool shortcut_edges = true;         ///< Figure 6
+  /// Denoising before resampling (not in the paper, 0 = off): curvature flow
+  /// with length scale denoise * r (mesh/smooth.h, docs/preprocessing.md).
+  double denoise = 0.0;
   friend bool operator==(const MrgParams&, const MrgParams&) = default;
 };
 

@@ -1,4 +1,5 @@
 #include "reeb/mrg_io.h"
+#include "reeb/params.h"
 
 #include <bit>
 #include <cmath>
@@ -237,12 +238,9 @@ bool has_json_extension(const std::filesystem::path& path) {
 }  // namespace
 
 nlohmann::ordered_json mrg_params_to_json(const MrgParams& p) {
-  return {{"rnum", p.rnum},
-          {"base_radius_factor", p.base_radius_factor},
-          {"resample", p.resample},
-          {"resample_factor", p.resample_factor},
-          {"shortcut_edges", p.shortcut_edges},
-          {"denoise", p.denoise}};
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for_each_param(p, [&](const ParamSpec& spec, const auto& field) { j[std::string(spec.json)] = field; });
+  return j;
 }
 
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts) {

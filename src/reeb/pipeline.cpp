@@ -14,24 +14,14 @@
 namespace topomatch {
 
 MrgParams mrg_params(const PipelineOptions& options) {
-  MrgParams p;
-  p.rnum = options.rnum;
-  p.base_radius_factor = options.base_radius_factor;
-  p.resample = options.resample;
-  p.resample_factor = options.resample ? options.resample_factor : 0.0;
-  p.shortcut_edges = options.shortcut_edges;
-  p.denoise = options.denoise;
+  MrgParams p = options;
+  if (!p.resample) p.resample_factor = 0.0;
   return p;
 }
 
 PipelineOptions pipeline_options_for(const MrgParams& params) {
   PipelineOptions po;
-  po.rnum = params.rnum;
-  po.base_radius_factor = params.base_radius_factor;
-  po.resample = params.resample;
-  po.resample_factor = params.resample_factor;
-  po.shortcut_edges = params.shortcut_edges;
-  po.denoise = params.denoise;
+  static_cast<MrgParams&>(po) = params;
   po.keep_parts = false;
   if (!(mrg_params(po) == params))
     throw InputError("MRG parameters that this version's pipeline options cannot reproduce");
@@ -41,13 +31,10 @@ PipelineOptions pipeline_options_for(const MrgParams& params) {
 namespace {
 
 PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTimes times) {
-  if (options.rnum < 1 || options.rnum > 16) throw InputError("rnum must be between 1 and 16");
-  if (!(options.base_radius_factor > 0)) throw InputError("base radius factor must be positive");
-  if (!(options.denoise >= 0) || !std::isfinite(options.denoise))
-    throw InputError("denoise scale must be finite and >= 0");
+  check_mrg_params(options);
   Stopwatch watch;
   PipelineResult result;
-  MeshStats& stats = result.mrg.stats;
+  MeshStats stats;  // written into the MRG once, at the end
 
   CleanResult cleaned = clean_mesh(raw);
   if (cleaned.mesh.triangles.empty()) throw InputError("mesh has no triangle of non-zero area");
@@ -92,9 +79,8 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
   MrgOptions mrg_options;
   mrg_options.rnum = options.rnum;
   mrg_options.keep_parts = options.keep_parts;
-  MeshStats kept = stats;
   result.mrg = build_mrg(mesh, mu.mu_n, mrg_options);
-  result.mrg.stats = kept;
+  result.mrg.stats = stats;
   result.mrg.params = mrg_params(options);
   times.add("mrg", watch.lap());
 

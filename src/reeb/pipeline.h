@@ -9,29 +9,23 @@
 #include "common/timer.h"
 #include "mesh/mesh.h"
 #include "reeb/mrg.h"
+#include "reeb/params.h"
 
 namespace topomatch {
 
-/// Every parameter of MRG construction; defaults are the paper's configuration.
-struct PipelineOptions {
-  std::uint32_t rnum = 7;              ///< resolution number (section 6): K = 2^(rnum-1) ranges
-  double base_radius_factor = 0.005;   ///< r = sqrt(factor * area(S)) (section 4.1)
-  /// Denoising before resampling (not in the paper, 0 = off): curvature flow
-  /// with length scale denoise * r (mesh/smooth.h, docs/preprocessing.md).
-  double denoise = 0.0;
-  bool resample = true;                ///< split edges longer than p (section 4.1, Figure 5)
-  double resample_factor = 0.25;       ///< p = resample_factor * r (docs/preprocessing.md)
+/// The MRG parameters (recorded in the MRG) and how to run the pipeline
+/// (not recorded: they do not change the result's meaning).
+struct PipelineOptions : MrgParams {
   std::size_t max_resampled_vertices = 4'000'000;  ///< bound on resampling work
-  bool shortcut_edges = true;          ///< Figure 6
-  bool keep_parts = true;              ///< keep per-vertex mu_n and finest T-set triangles
+  bool keep_parts = true;                          ///< keep per-vertex mu_n and finest T-set triangles
 };
 
-/// The MRG parameters recorded in an Mrg built with these options.
+/// The MRG parameters recorded in an Mrg built with these options: the
+/// MrgParams part, with resample_factor 0 when resampling is off.
 MrgParams mrg_params(const PipelineOptions& options);
 
-/// Pipeline options that reproduce `params` (the inverse of mrg_params:
-/// mrg_params of the result equals params; other options at their defaults,
-/// keep_parts off). Throws InputError if no options do.
+/// Pipeline options that reproduce `params` (mrg_params of the result equals
+/// params; keep_parts off). Throws InputError if no options do.
 PipelineOptions pipeline_options_for(const MrgParams& params);
 
 /// An MRG with the mesh it was built on (cleaned and resampled, the mesh whose
@@ -43,8 +37,8 @@ struct PipelineResult {
 };
 
 /// Builds the MRG of an already loaded mesh. Throws InputError if the mesh has
-/// no usable triangle after cleaning, or if an option is out of range (rnum
-/// not in [1, 16], base radius factor not > 0, denoise negative or not finite).
+/// no usable triangle after cleaning, or if a parameter is outside its range
+/// (check_mrg_params, reeb/params.h).
 /// With denoise > 0 the MRG and PipelineResult::mesh describe the denoised
 /// (then resampled) mesh; MeshStats::area stays the cleaned mesh's.
 PipelineResult build_mrg_from_mesh(const TriMesh& raw, const PipelineOptions& options = {});

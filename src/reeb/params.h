@@ -1,0 +1,47 @@
+#pragma once
+// The table of MRG construction parameters (MrgParams): for each, its
+// command-line flag, its JSON key (the "params" object of MRG files and
+// `info --json`), its accepted range and its help text. The default is the
+// member initializer in MrgParams, the one place for it. Front ends (the
+// CLI's flags, an HTTP service's or a Python module's keyword arguments)
+// iterate this table instead of listing the parameters again.
+
+#include <string_view>
+
+#include "reeb/mrg.h"
+
+namespace topomatch {
+
+/// One MRG construction parameter.
+struct ParamSpec {
+  /// Command-line flag; for a boolean, the flag that turns it off ("--no-resample").
+  std::string_view flag;
+  std::string_view json;  ///< key in the JSON "params" object (reeb/mrg_io.h)
+  double min = 0;         ///< accepted values [min, max]; booleans 0 and 1
+  double max = 1;
+  std::string_view help;
+};
+
+/// Calls f(spec, field) for every field of `params` (an MrgParams or a
+/// PipelineOptions, const or not), in declaration order.
+template <class Params, class F>
+void for_each_param(Params& p, F&& f) {
+  f(ParamSpec{"--rnum", "rnum", 1, max_rnum, "Resolution number: levels of the MRG, 2^(rnum-1) finest ranges"},
+    p.rnum);
+  f(ParamSpec{"--base-radius", "base_radius_factor", 1e-6, 1.0, "Base vertex radius factor f: r = sqrt(f * area)"},
+    p.base_radius_factor);
+  f(ParamSpec{"--no-resample", "resample", 0, 1, "Do not split edges longer than p"}, p.resample);
+  f(ParamSpec{"--resample-factor", "resample_factor", 0.01, 100.0, "Resampling threshold p = factor * r"},
+    p.resample_factor);
+  f(ParamSpec{"--no-shortcuts", "shortcut_edges", 0, 1, "Do not add short-cut edges (Figure 6)"}, p.shortcut_edges);
+  f(ParamSpec{"--denoise", "denoise", 0.0, 10.0,
+              "Denoise before resampling (not in the paper): curvature flow with length scale X * r; 0 = off"},
+    p.denoise);
+}
+
+/// Throws InputError("<json key> = <value> outside [min, max]") for the first
+/// parameter outside its range (or not finite). resample_factor is checked
+/// only when resampling is on (it is recorded as 0 otherwise).
+void check_mrg_params(const MrgParams& params);
+
+}  // namespace topomatch
