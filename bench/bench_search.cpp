@@ -17,7 +17,7 @@
 #include "db/index.h"
 #include "db/query.h"
 #include "db/search.h"
-#include "db/synthetic.h"
+#include "fixtures/synthetic.h"
 #include "mesh/generate.h"
 #include "mesh/io.h"
 #include "reeb/mrg_io.h"

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "db/d2.h"
+#include "descriptors/d2.h"
 #include "db/search.h"
 #include "reeb/mrg.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "db/d2.h"
+#include "descriptors/d2.h"
 #include "db/database.h"
 #include "reeb/pipeline.h"
 

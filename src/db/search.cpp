@@ -23,43 +23,6 @@ void require_descriptor(const Entry& e, Descriptor d) {
 
 }  // namespace
 
-const char* descriptor_name(Descriptor d) { return d == Descriptor::mrg ? "mrg" : "d2"; }
-
-Descriptor parse_descriptor(const std::string& text) {
-  if (text == "mrg") return Descriptor::mrg;
-  if (text == "d2") return Descriptor::d2;
-  throw InputError(fmt::format("unknown descriptor '{}' (expected mrg or d2)", text));
-}
-
-RangeSums range_sums(const PreparedMrg& mrg) {
-  RangeSums sums;
-  for (std::uint32_t i = 0; i < mrg.node_count(); ++i) {
-    std::uint32_t level = mrg.level(i), range = mrg.range(i);
-    if (sums.empty() || sums.back().level != level || sums.back().range != range) sums.push_back({level, range, 0, 0});
-    sums.back().a += mrg.attr(i).a;
-    sums.back().l += mrg.attr(i).l;
-  }
-  return sums;
-}
-
-double similarity_upper_bound(const RangeSums& r, const RangeSums& s, double w) {
-  double bound = 0;
-  std::size_t i = 0, j = 0;
-  while (i < r.size() && j < s.size()) {
-    auto kr = std::pair(r[i].level, r[i].range), ks = std::pair(s[j].level, s[j].range);
-    if (kr < ks) {
-      ++i;
-    } else if (ks < kr) {
-      ++j;
-    } else {
-      bound += w * std::min(r[i].a, s[j].a) + (1 - w) * std::min(r[i].l, s[j].l);
-      ++i;
-      ++j;
-    }
-  }
-  return bound;
-}
-
 SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
                    const std::function<double(std::size_t)>& similarity, std::size_t k, std::size_t batch) {
   const std::size_t n = names.size();

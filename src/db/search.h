@@ -1,7 +1,7 @@
 #pragma once
-// Exact top-k search over a collection of descriptors, with the cheap upper
-// bound on SIM that lets most comparisons be skipped (docs/retrieval.md), and
-// the all-pairs similarity matrix.
+// Exact top-k search over a collection of descriptors, pruned by the upper
+// bound on SIM of match/bound.h (docs/retrieval.md), and the all-pairs
+// similarity matrix.
 
 #include <cstddef>
 #include <cstdint>
@@ -11,39 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "db/d2.h"
+#include "descriptors/d2.h"
+#include "descriptors/descriptor.h"
 #include "db/matrix.h"
+#include "match/bound.h"
 #include "match/match.h"
 #include "match/prepared.h"
 #include "reeb/mrg.h"
 
 namespace topomatch {
-
-enum class Descriptor { mrg, d2 };
-/// "mrg" or "d2".
-const char* descriptor_name(Descriptor d);
-/// Parses "mrg" or "d2"; throws InputError otherwise.
-Descriptor parse_descriptor(const std::string& text);
-
-/// Sums of a(m) and l(m) over the R-nodes of one (level, range), for every
-/// (level, range) that holds a node, in increasing (level, range) order.
-struct RangeSum {
-  std::uint32_t level = 0;
-  std::uint32_t range = 0;
-  double a = 0;
-  double l = 0;
-};
-using RangeSums = std::vector<RangeSum>;
-
-/// The range sums of an MRG; O(nodes).
-RangeSums range_sums(const PreparedMrg& mrg);
-
-/// Upper bound on SIM(R, S) (section 5): matched R-nodes share level and
-/// range and every node is matched at most once (a 5.5 set is a disjoint
-/// union), so the sims of the pairs of one (level, range) sum to at most
-/// w min(sum a_R, sum a_S) + (1 - w) min(sum l_R, sum l_S). The bound is the
-/// sum of that over all (level, range); O(ranges of R + ranges of S).
-double similarity_upper_bound(const RangeSums& r, const RangeSums& s, double w);
 
 /// One searchable model.
 struct Entry {

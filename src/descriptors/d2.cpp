@@ -1,4 +1,4 @@
-#include "db/d2.h"
+#include "descriptors/d2.h"
 
 #include <fmt/format.h>
 

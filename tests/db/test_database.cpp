@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "db/database.h"
-#include "db/synthetic.h"
+#include "fixtures/synthetic.h"
 #include "reeb/mrg_io.h"
 #include "testing/testing.h"
 

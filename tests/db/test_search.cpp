@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "db/search.h"
-#include "db/synthetic.h"
+#include "fixtures/synthetic.h"
 #include "match/match.h"
 
 namespace topomatch {

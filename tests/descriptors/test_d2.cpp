@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "common/error.h"
-#include "db/d2.h"
+#include "descriptors/d2.h"
 #include "mesh/generate.h"
 
 namespace topomatch {

@@ -12,7 +12,7 @@
 #include "match/match.h"
 #include "mesh/clean.h"
 #include "mesh/mesh.h"
-#include "mesh/modify.h"
+#include "fixtures/modify.h"
 #include "reeb/pipeline.h"
 
 namespace topomatch::table1 {

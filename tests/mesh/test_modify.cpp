@@ -8,7 +8,7 @@
 #include "mesh/clean.h"
 #include "mesh/components.h"
 #include "mesh/generate.h"
-#include "mesh/modify.h"
+#include "fixtures/modify.h"
 
 namespace topomatch {
 namespace {

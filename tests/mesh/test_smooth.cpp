@@ -9,7 +9,7 @@
 
 #include "common/error.h"
 #include "mesh/generate.h"
-#include "mesh/modify.h"
+#include "fixtures/modify.h"
 #include "mesh/smooth.h"
 
 namespace topomatch {

@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "mesh/generate.h"
-#include "mesh/modify.h"
+#include "fixtures/modify.h"
 #include "reeb/pipeline.h"
 
 namespace topomatch {

@@ -1,0 +1,1 @@
+topomatch_layer_tests(descriptors DEPS topomatch_descriptors)
