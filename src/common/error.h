@@ -1,6 +1,6 @@
 #pragma once
 // One error policy for the whole library: exceptions for bad input, assert for
-// internal invariants. The CLI maps each class to an exit code (docs/cli.md).
+// internal invariants. The CLI maps each class to an exit code (README.md, "Exit codes").
 
 #include <stdexcept>
 #include <string>

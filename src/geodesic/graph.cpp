@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/edge_key.h"
 #include "common/error.h"
 #include "common/huge_pages.h"
 
@@ -20,10 +21,6 @@ struct KeyedEdge {
   double length;
 };
 
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t{a} << 32) | b;
-}
 
 // Chooses the unit so that the median edge is 2^kUnitBits steps, and grows it
 // if the longest edge would not fit 31 bits (paths then still sum in 64 bits).

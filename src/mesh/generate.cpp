@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/edge_key.h"
 #include "common/error.h"
 
 namespace topomatch {
@@ -384,7 +385,7 @@ TriMesh subdivide_1to4(const TriMesh& mesh) {
   std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
   auto mid = [&](std::uint32_t a, std::uint32_t b) {
     auto [x, y] = std::minmax(a, b);
-    std::uint64_t key = (static_cast<std::uint64_t>(x) << 32) | y;
+    const EdgeKey key = edge_key(x, y);
     auto [it, inserted] = midpoint.try_emplace(key, static_cast<std::uint32_t>(out.positions.size()));
     if (inserted) out.positions.push_back(lerp(out.positions[x], out.positions[y], 0.5));
     return it->second;

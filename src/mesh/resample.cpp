@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/edge_key.h"
 #include "common/error.h"
 
 namespace topomatch {
@@ -22,12 +23,6 @@ double resample_threshold(const TriMesh& mesh, double factor) {
 
 namespace {
 
-using EdgeKey = std::uint64_t;
-
-EdgeKey edge_key(std::uint32_t a, std::uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<EdgeKey>(a) << 32) | b;
-}
 
 // The mesh's longest edge. (distance is symmetric bit for bit, so an edge
 // has one length whichever triangle it is measured in.)
@@ -154,7 +149,7 @@ ResampleResult resample(const TriMesh& mesh, const ResampleOptions& options) {
     std::vector<EdgeKey> keys(marked.begin(), marked.end());
     std::sort(keys.begin(), keys.end());
     const auto first_midpoint = static_cast<std::uint32_t>(m.positions.size());
-    for (const EdgeKey e : keys) m.positions.push_back(lerp(m.positions[e >> 32], m.positions[e & 0xffffffffu], 0.5));
+    for (const EdgeKey e : keys) m.positions.push_back(lerp(m.positions[edge_key_first(e)], m.positions[edge_key_second(e)], 0.5));
     // The midpoint of edge (u, v), or 0 if it is not split (vertex 0 is never a midpoint).
     auto midpoint = [&](std::uint32_t u, std::uint32_t v) -> std::uint32_t {
       const EdgeKey e = edge_key(u, v);
