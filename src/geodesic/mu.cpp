@@ -64,14 +64,14 @@ std::vector<std::uint32_t> search_order(const GeodesicGraph& graph, const Compon
 }
 
 // Components and their areas (summed in vertex order), checking every area.
-struct Prepared {
+struct ComponentAreas {
   Components comps;
   std::vector<double> component_area;
 };
 
-Prepared prepare(const GeodesicGraph& graph, std::span<const double> vertex_areas) {
+ComponentAreas component_areas(const GeodesicGraph& graph, std::span<const double> vertex_areas) {
   const std::size_t n = graph.vertex_count();
-  Prepared p;
+  ComponentAreas p;
   p.comps = connected_components(graph);
   p.component_area.assign(p.comps.count, 0.0);
   for (std::size_t v = 0; v < n; ++v) {
@@ -82,17 +82,24 @@ Prepared prepare(const GeodesicGraph& graph, std::span<const double> vertex_area
   return p;
 }
 
-// Everything after the checks, on `ordered` = permute_graph(original, new_id)
-// with new_id = search_order(original). Distances are exact integers, so
-// they do not depend on the vertex names; bases are chosen in the original
-// vertex order (select_bases' scan_order) and every floating-point sum runs
-// in the same order as on the original graph: the result is bit-identical.
-MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_areas, Prepared prep,
-                std::span<const std::uint32_t> new_id, const MuOptions& options) {
+// Section 4.1 on `ordered`: each component's radius and bases (into
+// `result`, in original ids) and where each component's new ids lie.
+struct OrderedBases {
+  std::vector<std::uint32_t> begin;      // component c is the new ids [begin[c], begin[c + 1])
+  std::vector<std::uint32_t> component;  // component of each new id
+  std::vector<std::uint32_t> bases;      // base vertices, new ids
+};
+
+OrderedBases choose_bases(const GeodesicGraph& ordered, std::span<const double> vertex_areas,
+                          const ComponentAreas& prep, std::span<const std::uint32_t> new_id, const MuOptions& options,
+                          MuResult& result) {
   const std::size_t n = ordered.vertex_count();
-  Components& comps = prep.comps;
+  const Components& comps = prep.comps;
   const std::vector<double>& component_area = prep.component_area;
-  MuResult result;
+  OrderedBases out;
+  std::vector<std::uint32_t>& begin = out.begin;
+  std::vector<std::uint32_t>& ordered_component = out.component;
+  std::vector<std::uint32_t>& ordered_bases = out.bases;
   std::vector<std::uint64_t> limits(comps.count);
   result.component_radius.resize(comps.count);
   std::uint32_t largest = 0;
@@ -105,8 +112,8 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
   result.components = comps.count;
 
   // Component c is the range [begin[c], begin[c + 1]) of new ids (search_order).
-  std::vector<std::uint32_t> begin(comps.count + 1, 0);
-  std::vector<std::uint32_t> ordered_component(n);
+  begin.assign(comps.count + 1, 0);
+  ordered_component.resize(n);
   std::vector<double> ordered_areas(n);
   for (std::size_t v = 0; v < n; ++v) {
     ++begin[comps.vertex_component[v] + 1];
@@ -114,7 +121,6 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
     ordered_areas[new_id[v]] = vertex_areas[v];
   }
   for (std::uint32_t c = 0; c < comps.count; ++c) begin[c + 1] += begin[c];
-  std::vector<std::uint32_t> ordered_bases;
   {
     BaseSelection sel = select_bases(ordered, ordered_areas, ordered_component, limits, new_id);
     ordered_bases = std::move(sel.bases);
@@ -127,6 +133,23 @@ MuResult finish(const GeodesicGraph& ordered, std::span<const double> vertex_are
     result.bases.resize(ordered_bases.size());
     for (std::size_t i = 0; i < ordered_bases.size(); ++i) result.bases[i] = old_id[ordered_bases[i]];
   }
+  return out;
+}
+
+// The core of mu (after the checks), on `ordered` = permute_graph(original, new_id)
+// with new_id = search_order(original). Distances are exact integers, so
+// they do not depend on the vertex names; bases are chosen in the original
+// vertex order (select_bases' scan_order) and every floating-point sum runs
+// in the same order as on the original graph: the result is bit-identical.
+MuResult mu_on_ordered_graph(const GeodesicGraph& ordered, std::span<const double> vertex_areas, ComponentAreas prep,
+                             std::span<const std::uint32_t> new_id, const MuOptions& options) {
+  const std::size_t n = ordered.vertex_count();
+  Components& comps = prep.comps;
+  MuResult result;
+  const OrderedBases chosen = choose_bases(ordered, vertex_areas, prep, new_id, options, result);
+  const std::vector<std::uint32_t>& begin = chosen.begin;
+  const std::vector<std::uint32_t>& ordered_component = chosen.component;
+  const std::vector<std::uint32_t>& ordered_bases = chosen.bases;
 
   // Bases of zero area add exactly +0.0 to every sum: their searches are skipped.
   std::vector<std::uint32_t> active;
@@ -283,11 +306,11 @@ MuResult compute_mu(const TriMesh& mesh, std::span<const WeightedEdge> extra_edg
   GeodesicGraph graph = build_geodesic_graph(mesh, extra_edges);  // validates indices first
   const std::vector<double> areas = vertex_areas(mesh);
   check_options(options);
-  Prepared prep = prepare(graph, areas);
+  ComponentAreas prep = component_areas(graph, areas);
   const std::vector<std::uint32_t> new_id = search_order(graph, prep.comps);
   GeodesicGraph ordered = permute_graph(graph, new_id);
   graph = GeodesicGraph{};  // only one copy of the graph in memory during the searches
-  return finish(ordered, areas, std::move(prep), new_id, options);
+  return mu_on_ordered_graph(ordered, areas, std::move(prep), new_id, options);
 }
 
 MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_areas, const MuOptions& options) {
@@ -296,9 +319,9 @@ MuResult compute_mu(const GeodesicGraph& graph, std::span<const double> vertex_a
   if (vertex_areas.size() != n)
     throw InputError(fmt::format("mu: {} vertex areas for {} vertices", vertex_areas.size(), n));
   check_options(options);
-  Prepared prep = prepare(graph, vertex_areas);
+  ComponentAreas prep = component_areas(graph, vertex_areas);
   const std::vector<std::uint32_t> new_id = search_order(graph, prep.comps);
-  return finish(permute_graph(graph, new_id), vertex_areas, std::move(prep), new_id, options);
+  return mu_on_ordered_graph(permute_graph(graph, new_id), vertex_areas, std::move(prep), new_id, options);
 }
 
 }  // namespace topomatch

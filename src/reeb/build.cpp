@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "common/edge_key.h"
+#include "common/union_find.h"
 #include "common/error.h"
 
 namespace topomatch {
@@ -32,10 +34,7 @@ public:
     mask_ = cap - 1;
   }
 
-  static std::uint64_t key(std::uint32_t a, std::uint32_t b) {
-    if (a > b) std::swap(a, b);
-    return (std::uint64_t{a} << 32) | b;
-  }
+  static std::uint64_t key(std::uint32_t a, std::uint32_t b) { return edge_key(a, b); }
 
   // The value slot of `k`, inserting it (with value `none`) if absent.
   std::uint32_t& slot(std::uint64_t k) {
@@ -53,26 +52,6 @@ private:
   int shift_ = 60;
 };
 
-// Union-find with path halving; the smaller index becomes the root, so the
-// result does not depend on the order of unions.
-struct DisjointSets {
-  std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 // First and last range boundary index j (value j / K) strictly inside (lo, hi).
 // Returns an empty interval (first > last) when there is none.
@@ -301,28 +280,31 @@ SubdividedMesh subdivide_at_ranges(const TriMesh& mesh, std::span<const double> 
   return out;
 }
 
-Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOptions& options) {
-  if (options.rnum < 1 || options.rnum > max_rnum)
-    throw InputError(fmt::format("MRG: rnum must be in [1, {}], got {}", max_rnum, options.rnum));
-  const std::uint32_t rnum = options.rnum;
-  const std::uint32_t range_count = 1u << (rnum - 1);
-  const SubdividedMesh sub = subdivide_at_ranges(mesh, mu_n, range_count);
+namespace {
+
+// What the finest level is built from: the subdivided mesh's T-sets.
+struct FinestInput {
+  std::vector<std::uint32_t> vertex_range;    // finest range of each vertex's value
+  std::vector<std::uint32_t> first_triangle;  // a triangle of range vertex_range[v] holding v, or none
+};
+
+// T-sets (docs/mrg.md, "Connectivity"): pieces of one range are connected
+// through a shared edge, or through a shared vertex whose value lies in the
+// range's half-open interval.
+DisjointSets connect_t_sets(const SubdividedMesh& sub, std::uint32_t range_count, FinestInput& in) {
   const auto& tris = sub.mesh.triangles;
   const auto& mu = sub.mu_n;
   const std::uint32_t tri_count = static_cast<std::uint32_t>(tris.size());
   const std::uint32_t vertex_count = static_cast<std::uint32_t>(sub.mesh.vertex_count());
-
-  // T-sets (docs/mrg.md, "Connectivity"): pieces of one range are connected
-  // through a shared edge, or through a shared vertex whose value lies in the
-  // range's half-open interval.
   DisjointSets sets(tri_count);
   for (std::uint32_t s = 1; s < tri_count; ++s)
     if (sub.triangle_origin[s] == sub.triangle_origin[s - 1] && sub.triangle_range[s] == sub.triangle_range[s - 1])
       sets.unite(s - 1, s);
-  std::vector<std::uint32_t> vertex_range(vertex_count);
+  std::vector<std::uint32_t>& vertex_range = in.vertex_range;
+  vertex_range.resize(vertex_count);
   for (std::uint32_t v = 0; v < vertex_count; ++v) vertex_range[v] = finest_range_of(mu[v], range_count);
-  // first_triangle[v]: a triangle of range vertex_range[v] containing v.
-  std::vector<std::uint32_t> first_triangle(vertex_count, none);
+  std::vector<std::uint32_t>& first_triangle = in.first_triangle;
+  first_triangle.assign(vertex_count, none);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> top_edges;  // edges lying on a triangle's upper boundary
   for (std::uint32_t s = 0; s < tri_count; ++s) {
     const std::uint32_t r = sub.triangle_range[s];
@@ -346,11 +328,20 @@ Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOption
     if (top_edges[i].first == top_edges[i - 1].first &&
         sub.triangle_range[top_edges[i].second] == sub.triangle_range[top_edges[i - 1].second])
       sets.unite(top_edges[i - 1].second, top_edges[i].second);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(top_edges);
+  return sets;
+}
 
-  // Finest nodes, discovered in triangle order (so by smallest original
-  // triangle), then stably bucketed by range.
-  std::vector<std::uint32_t> node_of(tri_count);
+// The finest level: one node per T-set, discovered in triangle order (so by
+// smallest original triangle), then stably bucketed by range; its areas,
+// mu_n extents and R-edges. node_of receives each triangle's node.
+Level finest_level(const SubdividedMesh& sub, std::uint32_t range_count, DisjointSets sets, const FinestInput& in,
+                   std::vector<std::uint32_t>& node_of) {
+  const auto& tris = sub.mesh.triangles;
+  const auto& mu = sub.mu_n;
+  const std::uint32_t tri_count = static_cast<std::uint32_t>(tris.size());
+  const std::vector<std::uint32_t>& vertex_range = in.vertex_range;
+  const std::vector<std::uint32_t>& first_triangle = in.first_triangle;
+  node_of.resize(tri_count);
   std::vector<std::uint32_t> comp_of_root(tri_count, none);
   std::vector<std::uint32_t> comp_range, comp_key;
   for (std::uint32_t s = 0; s < tri_count; ++s) {
@@ -373,8 +364,7 @@ Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOption
     for (std::uint32_t r = 0; r < range_count; ++r) start[r + 1] += start[r];
     for (std::size_t c = 0; c < finest_count; ++c) rank[c] = start[comp_range[c]]++;
   }
-  std::vector<Level> levels(rnum);
-  Level& finest = levels[rnum - 1];
+  Level finest;
   finest.resize(finest_count);
   for (std::size_t c = 0; c < finest_count; ++c) {
     finest.range[rank[c]] = comp_range[c];
@@ -394,8 +384,13 @@ Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOption
     }
   }
   sort_unique(finest.edges);
+  return finest;
+}
 
-  // Section 5.4: a(m) = area(m) / area(S) / rnum, l(m) = len(m) / sum len / rnum.
+// Section 5.4: a(m) = area(m) / area(S) / rnum, l(m) = len(m) / sum len / rnum.
+// Returns the total area.
+double set_finest_attributes(Level& finest, std::uint32_t rnum) {
+  const std::size_t finest_count = finest.size();
   const double total_area = std::accumulate(finest.area.begin(), finest.area.end(), 0.0);
   if (!(total_area > 0) || !std::isfinite(total_area))
     throw InputError(fmt::format("MRG: the mesh has no usable area ({})", total_area));
@@ -407,15 +402,13 @@ Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOption
     // l falls back to the area ratio, which keeps the level sum at 1 / rnum.
     finest.attr[i].l = total_len > 0 ? (finest.mu_max[i] - finest.mu_min[i]) / total_len / rnum : finest.attr[i].a;
   }
+  return total_area;
+}
 
-  std::vector<std::vector<CrossEdge>> cross(rnum);  // cross[L]: between levels L and L + 1
-  for (std::uint32_t level = rnum - 1; level > 0; --level) levels[level - 1] = coarsen(levels[level], cross[level - 1]);
-
-  Mrg mrg;
-  mrg.params.rnum = rnum;
-  mrg.stats.vertices = mesh.vertex_count();
-  mrg.stats.triangles = mesh.triangle_count();
-  mrg.stats.area = total_area;
+// The levels as an Mrg: nodes in (level, range, key) order with parents,
+// children, same-level and cross-level R-edges.
+void assemble_mrg(const std::vector<Level>& levels, const std::vector<std::vector<CrossEdge>>& cross, Mrg& mrg) {
+  const std::uint32_t rnum = static_cast<std::uint32_t>(levels.size());
   mrg.level_offsets.assign(rnum + 1, 0);
   for (std::uint32_t level = 0; level < rnum; ++level)
     mrg.level_offsets[level + 1] = mrg.level_offsets[level] + static_cast<std::uint32_t>(levels[level].size());
@@ -459,21 +452,54 @@ Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOption
   std::sort(mrg.cross_edges.begin(), mrg.cross_edges.end(), edge_less);
   mrg.cross_edges.erase(std::unique(mrg.cross_edges.begin(), mrg.cross_edges.end()), mrg.cross_edges.end());
 
-  if (options.keep_parts) {
-    mrg.vertex_mu_n.assign(mu_n.begin(), mu_n.end());
-    // One entry per (original triangle, finest node): the triangles of a piece are adjacent.
-    mrg.part_offsets.assign(finest_count + 1, 0);
-    auto is_new_piece = [&](std::uint32_t s) {
-      return s == 0 || sub.triangle_origin[s] != sub.triangle_origin[s - 1] || node_of[s] != node_of[s - 1];
-    };
-    for (std::uint32_t s = 0; s < tri_count; ++s)
-      if (is_new_piece(s)) ++mrg.part_offsets[node_of[s] + 1];
-    for (std::size_t i = 0; i < finest_count; ++i) mrg.part_offsets[i + 1] += mrg.part_offsets[i];
-    mrg.part_triangles.resize(mrg.part_offsets[finest_count]);
-    std::vector<std::uint32_t> fill(mrg.part_offsets.begin(), mrg.part_offsets.end() - 1);
-    for (std::uint32_t s = 0; s < tri_count; ++s)
-      if (is_new_piece(s)) mrg.part_triangles[fill[node_of[s]]++] = sub.triangle_origin[s];
-  }
+}
+
+// Part data: the original triangles of each finest node's pieces, and mu_n.
+void add_parts(const SubdividedMesh& sub, std::span<const double> mu_n, const std::vector<std::uint32_t>& node_of,
+               std::size_t finest_count, Mrg& mrg) {
+  const std::uint32_t tri_count = static_cast<std::uint32_t>(sub.mesh.triangles.size());
+  mrg.vertex_mu_n.assign(mu_n.begin(), mu_n.end());
+  // One entry per (original triangle, finest node): the triangles of a piece are adjacent.
+  mrg.part_offsets.assign(finest_count + 1, 0);
+  auto is_new_piece = [&](std::uint32_t s) {
+    return s == 0 || sub.triangle_origin[s] != sub.triangle_origin[s - 1] || node_of[s] != node_of[s - 1];
+  };
+  for (std::uint32_t s = 0; s < tri_count; ++s)
+    if (is_new_piece(s)) ++mrg.part_offsets[node_of[s] + 1];
+  for (std::size_t i = 0; i < finest_count; ++i) mrg.part_offsets[i + 1] += mrg.part_offsets[i];
+  mrg.part_triangles.resize(mrg.part_offsets[finest_count]);
+  std::vector<std::uint32_t> fill(mrg.part_offsets.begin(), mrg.part_offsets.end() - 1);
+  for (std::uint32_t s = 0; s < tri_count; ++s)
+    if (is_new_piece(s)) mrg.part_triangles[fill[node_of[s]]++] = sub.triangle_origin[s];
+}
+
+}  // namespace
+
+Mrg build_mrg(const TriMesh& mesh, std::span<const double> mu_n, const MrgOptions& options) {
+  if (options.rnum < 1 || options.rnum > max_rnum)
+    throw InputError(fmt::format("MRG: rnum must be in [1, {}], got {}", max_rnum, options.rnum));
+  const std::uint32_t rnum = options.rnum;
+  const std::uint32_t range_count = 1u << (rnum - 1);
+  const SubdividedMesh sub = subdivide_at_ranges(mesh, mu_n, range_count);
+
+  FinestInput in;
+  DisjointSets sets = connect_t_sets(sub, range_count, in);
+  std::vector<std::uint32_t> node_of;
+  std::vector<Level> levels(rnum);
+  levels[rnum - 1] = finest_level(sub, range_count, std::move(sets), in, node_of);
+  const double total_area = set_finest_attributes(levels[rnum - 1], rnum);
+  const std::size_t finest_count = levels[rnum - 1].size();
+
+  std::vector<std::vector<CrossEdge>> cross(rnum);  // cross[L]: between levels L and L + 1
+  for (std::uint32_t level = rnum - 1; level > 0; --level) levels[level - 1] = coarsen(levels[level], cross[level - 1]);
+
+  Mrg mrg;
+  mrg.params.rnum = rnum;
+  mrg.stats.vertices = mesh.vertex_count();
+  mrg.stats.triangles = mesh.triangle_count();
+  mrg.stats.area = total_area;
+  assemble_mrg(levels, cross, mrg);
+  if (options.keep_parts) add_parts(sub, mu_n, node_of, finest_count, mrg);
   return mrg;
 }
 
