@@ -26,6 +26,7 @@ function(topomatch_layer name)
   add_library(topomatch_${name} STATIC ${sources})
   target_include_directories(topomatch_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(topomatch_${name} PUBLIC ${L_DEPS} PRIVATE topomatch_warnings)
+  install(TARGETS topomatch_${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # topomatch_layer_tests(NAME DEPS dep...): one GoogleTest executable from tests/NAME/*.cpp.
