@@ -1,0 +1,1 @@
+topomatch_layer_tests(api DEPS topomatch_api)
