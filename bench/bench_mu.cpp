@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fixtures/heap_dijkstra.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"
 #include "geodesic/mu.h"

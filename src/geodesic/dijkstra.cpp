@@ -5,7 +5,6 @@
 #include <cassert>
 #include <functional>
 #include <limits>
-#include <queue>
 #include <utility>
 
 #include "common/cpu.h"
@@ -356,28 +355,6 @@ std::vector<std::uint32_t> distance_order(const GeodesicGraph& graph, const Comp
   std::vector<std::uint32_t> new_id(n);
   for (std::size_t i = 0; i < n; ++i) new_id[order[i]] = static_cast<std::uint32_t>(i);
   return new_id;
-}
-
-std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source, std::uint64_t limit) {
-  std::vector<std::uint64_t> dist(graph.vertex_count(), kUnreached);
-  using Entry = std::pair<std::uint64_t, std::uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-  dist[source] = 0;
-  heap.emplace(0, source);
-  while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d != dist[u]) continue;
-    for (std::uint32_t e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e) {
-      const std::uint64_t nd = d + graph.lengths[e];
-      const std::uint32_t v = graph.targets[e];
-      if (nd < limit && nd < dist[v]) {
-        dist[v] = nd;
-        heap.emplace(nd, v);
-      }
-    }
-  }
-  return dist;
 }
 
 }  // namespace topomatch

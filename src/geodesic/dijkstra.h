@@ -128,10 +128,4 @@ private:
 /// and a sort, O((V + E) + V log V).
 std::vector<std::uint32_t> distance_order(const GeodesicGraph& graph, const Components& components);
 
-/// Plain binary-heap Dijkstra (the paper's VLIST as std::priority_queue),
-/// allocating on every call: the reference the bucket queue is tested and
-/// benchmarked against. Same semantics as Dijkstra::run; returns V distances.
-std::vector<std::uint64_t> heap_dijkstra(const GeodesicGraph& graph, std::uint32_t source,
-                                         std::uint64_t limit = kNoLimit);
-
 }  // namespace topomatch

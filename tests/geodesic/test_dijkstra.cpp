@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "fixtures/heap_dijkstra.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"
 #include "geodesic/meshes.h"

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "fixtures/heap_dijkstra.h"
 #include "geodesic/bases.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"

@@ -9,6 +9,7 @@
 #include <array>
 #include <vector>
 
+#include "fixtures/heap_dijkstra.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/graph.h"
 #include "geodesic/meshes.h"
