@@ -40,7 +40,7 @@ if(TOPOMATCH_BUILD_TESTS OR TOPOMATCH_BUILD_BENCH)
 endif()
 # The command, the layer libraries and their headers (include/topomatch/<layer>/*.h).
 install(TARGETS topomatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/topomatch FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/topomatch FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
 if(TOPOMATCH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

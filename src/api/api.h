@@ -78,6 +78,18 @@ ModelInfo model_info(const std::string& path, const PipelineOptions& options = {
 /// SIM of two models with the matched R-node pairs (section 5).
 MatchResult compare(const Mrg& a, const Mrg& b, const MatchOptions& options = {});
 
+/// Two meshes' MRGs (with the meshes they describe), their matching and
+/// corresponding parts (section 6.1: the triangles of matched finest nodes).
+struct PartComparison {
+  PipelineResult a, b;
+  MatchResult match;
+  std::vector<PartPair> parts;
+};
+
+/// SIM of two mesh files with their corresponding parts (MRGs built with parts).
+PartComparison compare_parts(const std::filesystem::path& a, const std::filesystem::path& b,
+                             const PipelineOptions& pipeline = {}, const MatchOptions& match = {});
+
 /// The similarity matrix of `mrgs` (each unordered pair matched once, in
 /// parallel); row and column i are named names[i]. Throws InputError if the
 /// sizes differ or an MRG is malformed (naming whats[i] if given, else names[i]).

@@ -10,6 +10,16 @@ namespace topomatch::api {
 
 MatchResult compare(const Mrg& a, const Mrg& b, const MatchOptions& options) { return match(a, b, options); }
 
+PartComparison compare_parts(const std::filesystem::path& a, const std::filesystem::path& b,
+                             const PipelineOptions& pipeline, const MatchOptions& match_options) {
+  PartComparison out;
+  out.a = build_mrg_from_file(a, pipeline);
+  out.b = build_mrg_from_file(b, pipeline);
+  out.match = match(out.a.mrg, out.b.mrg, match_options);
+  out.parts = correspond_parts(out.a.mrg, out.b.mrg, out.match);
+  return out;
+}
+
 SimilarityMatrix compare_all(std::span<const Mrg> mrgs, const std::vector<std::string>& names,
                              const MatchOptions& options, const std::vector<std::string>& whats) {
   if (names.size() != mrgs.size() || (!whats.empty() && whats.size() != mrgs.size()))

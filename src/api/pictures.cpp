@@ -131,11 +131,11 @@ std::vector<std::int32_t> part_ids(std::size_t triangles, const std::vector<Part
 
 Image picture_parts(const fs::path& a, const fs::path& b, const RenderOptions& view, const PipelineOptions& pipeline,
                     const MatchOptions& match_options) {
-  const PipelineResult ra = build_mrg_from_file(a, pipeline);
-  const PipelineResult rb = build_mrg_from_file(b, pipeline);
-  const MatchResult m = match(ra.mrg, rb.mrg, match_options);
-  const std::vector<PartPair> pairs = correspond_parts(ra.mrg, rb.mrg, m);
-  const std::string caption_b = fmt::format("{}\nSIM {:.3f}, {} matched parts", model_name(b), m.similarity,
+  const PartComparison c = compare_parts(a, b, pipeline, match_options);
+  const PipelineResult& ra = c.a;
+  const PipelineResult& rb = c.b;
+  const std::vector<PartPair>& pairs = c.parts;
+  const std::string caption_b = fmt::format("{}\nSIM {:.3f}, {} matched parts", model_name(b), c.match.similarity,
                                             pairs.size());
   return render_correspondence(ra.mesh, part_ids(ra.mesh.triangle_count(), pairs, true), rb.mesh,
                                part_ids(rb.mesh.triangle_count(), pairs, false), view, model_name(a) + "\n ",

@@ -78,6 +78,16 @@ TEST(Api, CompareAllIsSymmetricWithUnitDiagonal) {
   EXPECT_THROW(api::compare_all(mrgs, {"a", "b"}), InputError);
 }
 
+TEST(Api, ComparePartsOfAShapeWithItselfMatchesEveryPart) {
+  const fs::path dir = testing::scratch_dir();
+  save_mesh(dir / "torus.off", make_torus(1.0, 0.4, 32, 12));
+  const api::PartComparison c = api::compare_parts(dir / "torus.off", dir / "torus.off", small());
+  EXPECT_DOUBLE_EQ(c.match.similarity, 1.0);
+  ASSERT_FALSE(c.parts.empty());
+  const std::vector<std::int32_t> ids = api::part_ids(c.a.mesh.triangle_count(), c.parts, true);
+  for (std::int32_t id : ids) EXPECT_GE(id, 0);
+}
+
 TEST(Api, ResultListsSkipCommentsAndStopAtK) {
   const fs::path dir = testing::scratch_dir();
   write_text(dir / "list.tsv", "# results\na.off\t0.5\r\n\nb.off\t0.25\nc.off\t0.125\n");
