@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "common/limits.h"
-#include "db/d2.h"
+#include "descriptors/d2.h"
 #include "db/database.h"
 #include "db/eval.h"
 #include "db/index.h"
