@@ -119,6 +119,7 @@ struct DatabaseSearch {
   std::vector<Entry> entries;
   std::size_t models_without_descriptor = 0;
   std::string query_label;  ///< the file path, or "name (path)" for a model of the database
+  MrgParams mrg_params;     ///< the database's MRG parameters (the query's MRG was built with them)
   SearchResult result;
   double load_ms = 0, query_ms = 0, search_ms = 0;
 

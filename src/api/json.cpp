@@ -1,5 +1,7 @@
 #include "api/json.h"
 
+#include "common/version.h"
+
 #include "reeb/mrg_io.h"
 
 namespace topomatch::api {
@@ -26,6 +28,13 @@ nlohmann::json to_json(const MeshStats& s) {
 }
 
 nlohmann::json to_json(const MrgParams& p) { return nlohmann::json(mrg_params_to_json(p)); }
+
+nlohmann::json provenance_json(const Configuration& configuration) {
+  nlohmann::json out = {{"version", version_string()}};
+  const nlohmann::ordered_json c = configuration_to_json(configuration);  // items() refers to it
+  for (const auto& [key, value] : c.items()) out[key] = value;
+  return out;
+}
 
 nlohmann::json to_json(const RetrievalStats& s) {
   return {{"queries", s.queries}, {"nn", s.nn}, {"ft", s.ft}, {"st", s.st}, {"e", s.e}, {"dcg", s.dcg}, {"map", s.map}};

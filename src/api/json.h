@@ -8,6 +8,7 @@
 #include <string>
 
 #include "api/api.h"
+#include "db/preset.h"
 
 namespace topomatch::api {
 
@@ -15,6 +16,11 @@ nlohmann::json to_json(const StageTimes& times);  ///< {"stage": ms, ...} in sta
 nlohmann::json to_json(const MeshStats& stats);
 nlohmann::json to_json(const MrgParams& params);  ///< reeb/mrg_io.h's mrg_params_to_json
 nlohmann::json to_json(const RetrievalStats& stats);
+
+/// What made a result, carried by every `--json` output under "made_with":
+/// {"version", "preset", "mrg": MRG parameters, "match": matching options}
+/// (db/preset.h's configuration_to_json, with the program version).
+nlohmann::json provenance_json(const Configuration& configuration);
 
 /// `info --json`: the mesh statistics, "input", "params", "nodes",
 /// "cross_level_edges", "levels" (nodes, edges, components, cycle_rank) and "time_ms".

@@ -19,6 +19,7 @@ DatabaseSearch run_search(const DatabaseSearchOptions& options, MakeQuery make_q
   Stopwatch watch;
   Database db = Database::open(options.database);
   DatabaseSearch out;
+  out.mrg_params = db.params().mrg;
   out.entries = db.load_entries(options.descriptor, &out.models_without_descriptor);
   out.load_ms = watch.lap();
   const Query query = make_query(db, out);

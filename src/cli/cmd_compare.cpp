@@ -48,7 +48,7 @@ void add_compare_command(CLI::App& app, Registry& registry) {
   cmd->add_option("-o,--output", args->out, "Write the matrix TSV here (- or nothing: standard output)");
   add_match_flags(*cmd, args->match);
   add_pipeline_flags(*cmd, args->pipeline);
-  registry[cmd] = [args] {
+  registry[cmd] = [args, cmd] {
     const auto& inputs = args->inputs;
     Progress progress("building MRGs", inputs.size());
     const std::vector<Mrg> mrgs =
@@ -57,7 +57,11 @@ void add_compare_command(CLI::App& app, Registry& registry) {
 
     if (inputs.size() == 2) {
       const MatchResult result = api::compare(mrgs[0], mrgs[1], args->match);
-      if (args->json) fmt::print("{}\n", api::compare_json(inputs[0], inputs[1], result, args->pairs).dump(2));
+      if (args->json) {
+        nlohmann::json out = api::compare_json(inputs[0], inputs[1], result, args->pairs);
+        out["made_with"] = api::provenance_json(configuration_of(*cmd, args->pipeline, args->match));
+        fmt::print("{}\n", out.dump(2));
+      }
       else print_pair(inputs[0], inputs[1], result, args->pairs);
       return;
     }

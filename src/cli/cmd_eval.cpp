@@ -53,7 +53,7 @@ void add_eval_command(CLI::App& app, Registry& registry) {
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_option("--pr-out", args->pr_out, "Write the precision-recall curve as TSV (- for standard output)");
   add_match_flags(*cmd, args->match);
-  registry[cmd] = [args] {
+  registry[cmd] = [args, cmd] {
     if (args->db.empty() == args->matrix.empty()) throw CLI::RequiredError("eval needs one of --db or --matrix");
     api::EvaluationOptions options;
     options.classes = args->classes;
@@ -66,7 +66,12 @@ void add_eval_command(CLI::App& app, Registry& registry) {
         options, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
     if (!args->db.empty()) progress.finish();
     if (!args->pr_out.empty()) api::write_pr_tsv(evaluation.result, args->pr_out);
-    if (args->json) std::printf("%s\n", api::eval_json(options, evaluation).dump(2).c_str());
+    if (args->json) {
+      nlohmann::json out = api::eval_json(options, evaluation);
+      out["made_with"] = api::provenance_json(configuration_of(*cmd, PipelineOptions{}, args->match));
+      out["made_with"].erase("mrg");  // a database's or matrix's own, not this command's
+      std::printf("%s\n", out.dump(2).c_str());
+    }
     else print_eval(evaluation.result);
     std::fflush(stdout);
   };

@@ -43,9 +43,14 @@ void add_info_command(CLI::App& app, Registry& registry) {
   cmd->add_option("INPUT", args->input, "Mesh file or MRG file (.tmrg, .json)")->required();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   add_pipeline_flags(*cmd, args->pipeline);
-  registry[cmd] = [args] {
+  registry[cmd] = [args, cmd] {
     const api::ModelInfo info = api::model_info(args->input, args->pipeline);
-    if (args->json) fmt::print("{}\n", api::info_json(args->input, info).dump(2));
+    if (args->json) {
+      nlohmann::json out = api::info_json(args->input, info);
+      out["made_with"] = api::provenance_json(configuration_of(*cmd, args->pipeline, MatchOptions{}));
+      out["made_with"].erase("match");
+      fmt::print("{}\n", out.dump(2));
+    }
     else print_info(args->input, info);
   };
 }

@@ -49,7 +49,7 @@ void add_search_command(CLI::App& app, Registry& registry) {
   add_descriptor_flag(*cmd, args->descriptor, "Descriptor to compare");
   cmd->add_flag("--exhaustive", args->exhaustive, "Compare with every model (no upper-bound pruning)");
   add_match_flags(*cmd, args->match);
-  registry[cmd] = [args] {
+  registry[cmd] = [args, cmd] {
     api::DatabaseSearchOptions options;
     options.database = args->db;
     options.descriptor = parse_descriptor(args->descriptor);
@@ -57,7 +57,12 @@ void add_search_command(CLI::App& app, Registry& registry) {
     options.search.prune = !args->exhaustive;
     options.search.match = args->match;
     const api::DatabaseSearch s = api::search_database(args->query, options);
-    if (args->json) std::printf("%s\n", api::search_json(args->query, options, s).dump(2).c_str());
+    if (args->json) {
+      nlohmann::json out = api::search_json(args->query, options, s);
+      PipelineOptions built_with = pipeline_options_for(s.mrg_params);  // the database's, not the flags'
+      out["made_with"] = api::provenance_json(configuration_of(*cmd, built_with, args->match));
+      std::printf("%s\n", out.dump(2).c_str());
+    }
     else print_search(s);
     std::fflush(stdout);
   };

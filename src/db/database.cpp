@@ -1,5 +1,7 @@
 #include "db/database.h"
 
+#include "db/preset.h"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
@@ -77,6 +79,13 @@ DatabaseParams params_from_json(const nlohmann::json& j) {
   p.d2.max_ratio = d.at("max_ratio").get<double>();
   p.d2.seed = d.at("seed").get<std::uint64_t>();
   return p;
+}
+
+// ", those of --preset NAME" when a preset builds MRGs with `mrg`.
+std::string preset_hint(const MrgParams& mrg) {
+  for (const std::string& name : preset_names())
+    if (mrg_params(preset_configuration(name).pipeline) == mrg) return ", those of --preset " + name;
+  return "";
 }
 
 // RAII connection and statements; every failure becomes a DatabaseError
@@ -282,9 +291,9 @@ Database Database::open_for_writing(const std::filesystem::path& path, const Dat
     if (!fresh) stored = checked.params;
     if (stored && *stored != params && !rebuild)
       throw DatabaseError(fmt::format(
-          "{}: built with other parameters (stored {}, requested {}); use the same options or --rebuild to "
+          "{}: built with other parameters (stored {}{}, requested {}); use the same options or --rebuild to "
           "rebuild it",
-          path.string(), describe(*stored), describe(params)));
+          path.string(), describe(*stored), preset_hint(stored->mrg), describe(params)));
   }
   auto impl = std::make_unique<Impl>();
   impl->connection = std::make_unique<Connection>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
