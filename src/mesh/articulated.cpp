@@ -83,7 +83,7 @@ struct Motion {
   Vec3 toward{0, 0, 0};
   double lo = 0, hi = 0, swing = 0;
 };
-const Motion kFixed{};
+const Motion k_fixed{};
 
 // Bone b runs from joint `parent` to joint b + 1, its radius tapering from r0 to r1.
 struct Bone {
@@ -123,11 +123,11 @@ Character biped() {
   auto neck = c.add(chest, {0, 1.68, 0}, 0.065, 0.065, {fwd, -20, 30, 15});
   c.add(neck, {0, 1.86, 0.01}, 0.105, 0.095, {fwd, -10, 10, 5});
   for (double s : {1.0, -1.0}) {
-    auto shoulder = c.add(chest, {0.17 * s, 1.5, 0}, 0.075, 0.07, kFixed);
+    auto shoulder = c.add(chest, {0.17 * s, 1.5, 0}, 0.075, 0.07, k_fixed);
     auto elbow = c.add(shoulder, {0.45 * s, 1.5, 0}, 0.062, 0.052, {down, -20, 70, 25});
     auto wrist = c.add(elbow, {0.71 * s, 1.5, 0}, 0.052, 0.045, {fwd, 0, 90, 5});
     c.add(wrist, {0.83 * s, 1.5, 0}, 0.048, 0.042, {down, -30, 30, 10});
-    auto hip = c.add(0, {0.12 * s, 0.93, 0}, 0.1, 0.09, kFixed);
+    auto hip = c.add(0, {0.12 * s, 0.93, 0}, 0.1, 0.09, k_fixed);
     auto knee = c.add(hip, {0.12 * s, 0.52, 0}, 0.085, 0.065, {fwd, -15, 50, 12});
     auto ankle = c.add(knee, {0.12 * s, 0.1, 0}, 0.062, 0.05, {Vec3{0, 0, -1}, 0, 80, 4});
     c.add(ankle, {0.12 * s, 0.05, 0.15}, 0.05, 0.045, {up, -20, 20, 5});
@@ -142,14 +142,14 @@ Character quadruped() {
   auto chest = c.add(spine, {0.3, 0.66, 0}, 0.17, 0.18, {up, -8, 8, 6});
   auto neck = c.add(chest, {0.5, 0.88, 0}, 0.085, 0.075, {up, -30, 20, 20});
   auto head = c.add(neck, {0.66, 0.92, 0}, 0.1, 0.09, {Vec3{0, -1, 0}, -20, 20, 10});
-  c.add(head, {0.82, 0.88, 0}, 0.065, 0.05, kFixed);
+  c.add(head, {0.82, 0.88, 0}, 0.065, 0.05, k_fixed);
   auto tail = c.add(0, {-0.65, 0.72, 0}, 0.055, 0.048, {up, -30, 30, 25});
   tail = c.add(tail, {-0.85, 0.78, 0}, 0.048, 0.042, {up, -30, 30, 25});
   c.add(tail, {-1.02, 0.8, 0}, 0.042, 0.036, {up, -30, 30, 25});
   for (int front = 0; front < 2; ++front)
     for (double s : {1.0, -1.0}) {
       const double x = front ? 0.3 : -0.45;
-      auto shoulder = c.add(front ? chest : 0, {x, 0.55, 0.12 * s}, 0.1, 0.075, kFixed);
+      auto shoulder = c.add(front ? chest : 0, {x, 0.55, 0.12 * s}, 0.1, 0.075, k_fixed);
       auto knee = c.add(shoulder, {x, 0.32, 0.12 * s}, 0.07, 0.058, {fwd, -35, 35, 10});
       auto ankle = c.add(knee, {x, 0.08, 0.12 * s}, 0.056, 0.046, {front ? back : fwd, 0, 70, 5});
       c.add(ankle, {x + 0.09, 0.045, 0.12 * s}, 0.046, 0.042, {up, -20, 20, 5});
@@ -165,7 +165,7 @@ void radial_arms(Character& c, unsigned k, double start, double droop, const std
     const double a = 2 * std::numbers::pi * (i + 0.5) / k;
     const Vec3 d{std::cos(a), 0, std::sin(a)};
     const Vec3 origin = c.joints[0];
-    std::uint32_t j = c.add(0, origin + d * start + Vec3{0, -droop, 0}, radii[0], radii[1], kFixed);
+    std::uint32_t j = c.add(0, origin + d * start + Vec3{0, -droop, 0}, radii[0], radii[1], k_fixed);
     for (std::size_t s = 1; s + 1 < radii.size(); ++s) {
       const Vec3 to = c.joints[j] + d * step + Vec3{0, -droop * 0.3, 0};
       j = c.add(j, to, radii[s], radii[s + 1], curl);
@@ -189,17 +189,17 @@ Character starfish() {
 Character hand() {
   Character c = named("hand", {0, 0, 0});
   const Vec3 palm{0, 0, 1};
-  c.add(0, {0, -0.35, 0}, 0.08, 0.085, kFixed);
+  c.add(0, {0, -0.35, 0}, 0.08, 0.085, k_fixed);
   const double knuckle_x[4] = {-0.19, -0.065, 0.065, 0.19}, knuckle_y[4] = {0.47, 0.51, 0.5, 0.44};
   const double spread[4] = {-9, -3, 3, 9}, length[4] = {0.19, 0.23, 0.21, 0.17};
   for (int f = 0; f < 4; ++f) {
-    std::uint32_t j = c.add(0, {knuckle_x[f], knuckle_y[f], 0}, 0.075, 0.062, kFixed);
+    std::uint32_t j = c.add(0, {knuckle_x[f], knuckle_y[f], 0}, 0.075, 0.062, k_fixed);
     const Vec3 d{std::sin(spread[f] * kDegree), std::cos(spread[f] * kDegree), 0};
     const double r[4] = {0.05, 0.044, 0.04, 0.036}, part[3] = {1.0, 0.62, 0.48};
     for (int p = 0; p < 3; ++p)
       j = c.add(j, c.joints[j] + d * (length[f] * part[p]), r[p], r[p + 1], {palm, p == 0 ? -10.0 : 0.0, 70, p == 0 ? 6.0 : 2.0});
   }
-  std::uint32_t j = c.add(0, {0.22, 0.17, 0.04}, 0.075, 0.058, kFixed);
+  std::uint32_t j = c.add(0, {0.22, 0.17, 0.04}, 0.075, 0.058, k_fixed);
   const Vec3 d = normalized({0.7, 0.7, 0.1});
   const double r[4] = {0.054, 0.047, 0.042, 0.037}, len[3] = {0.15, 0.11, 0.09};
   for (int p = 0; p < 3; ++p) j = c.add(j, c.joints[j] + d * len[p], r[p], r[p + 1], {palm, 0, 50, 4});
@@ -213,14 +213,14 @@ Character bird() {
   auto chest = c.add(0, {0.25, 0.6, 0}, 0.17, 0.16, {up, -10, 10, 5});
   auto neck = c.add(chest, {0.42, 0.8, 0}, 0.065, 0.058, {fwd, -25, 25, 20});
   auto head = c.add(neck, {0.5, 0.86, 0}, 0.09, 0.085, {Vec3{0, -1, 0}, -15, 15, 8});
-  c.add(head, {0.66, 0.83, 0}, 0.05, 0.036, kFixed);
+  c.add(head, {0.66, 0.83, 0}, 0.05, 0.036, k_fixed);
   c.add(0, {-0.42, 0.62, 0}, 0.08, 0.05, {up, -20, 20, 10});
   for (double s : {1.0, -1.0}) {
-    auto shoulder = c.add(chest, {0.2, 0.66, 0.14 * s}, 0.075, 0.065, kFixed);
+    auto shoulder = c.add(chest, {0.2, 0.66, 0.14 * s}, 0.075, 0.065, k_fixed);
     auto elbow = c.add(shoulder, {0.18, 0.68, 0.44 * s}, 0.058, 0.048, {up, -30, 50, 15});
     auto wrist = c.add(elbow, {0.13, 0.68, 0.74 * s}, 0.048, 0.042, {back, 0, 60, 5});
     c.add(wrist, {0.06, 0.68, 0.98 * s}, 0.042, 0.036, {back, 0, 50, 5});
-    auto hip = c.add(0, {0.0, 0.45, 0.08 * s}, 0.075, 0.06, kFixed);
+    auto hip = c.add(0, {0.0, 0.45, 0.08 * s}, 0.075, 0.06, k_fixed);
     auto knee = c.add(hip, {0.05, 0.25, 0.08 * s}, 0.048, 0.042, {fwd, -30, 30, 10});
     auto ankle = c.add(knee, {0.02, 0.06, 0.08 * s}, 0.042, 0.038, {back, 0, 60, 5});
     c.add(ankle, {0.13, 0.04, 0.08 * s}, 0.038, 0.036, {up, -20, 20, 5});
@@ -248,7 +248,7 @@ Character insect() {
     c.add(a, {0.5, 0.56, 0.15 * s}, 0.036, 0.032, {up, -20, 20, 20});
     const double x[3] = {0.22, 0.06, -0.1}, fan[3] = {0.14, 0.0, -0.14};
     for (int l = 0; l < 3; ++l) {
-      auto coxa = c.add(thorax, {x[l], 0.3, 0.1 * s}, 0.06, 0.05, kFixed);
+      auto coxa = c.add(thorax, {x[l], 0.3, 0.1 * s}, 0.06, 0.05, k_fixed);
       auto knee = c.add(coxa, {x[l] + fan[l], 0.45, 0.3 * s}, 0.045, 0.04, {fwd, -25, 25, 10});
       c.add(knee, {x[l] + 1.5 * fan[l], 0.0, 0.45 * s}, 0.04, 0.034, {Vec3{0, 0, s}, -20, 30, 5});
     }
