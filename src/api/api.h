@@ -1,7 +1,8 @@
 #pragma once
 // The library's front door: one free function per task that a front end (the
 // command line, an HTTP search service, a Python module) offers. Each takes
-// plain inputs and an Options struct whose defaults are the paper's, returns
+// plain inputs and an Options struct whose defaults are the paper's (the
+// recommended configuration is db/preset.h's preset_configuration("topomatch")), returns
 // values, and throws InputError (bad input: names the file and the reason) or
 // DatabaseError (common/error.h). A front end only parses its input, calls one
 // of these and prints the result (JSON forms: api/json.h).
