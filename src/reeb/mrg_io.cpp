@@ -498,8 +498,8 @@ Mrg mrg_from_json(std::string_view text, const std::string& what) {
         if (!parent.is_null()) n.parent = NodeId(r.u32(parent, nw + ".parent"));
         mrg.nodes.push_back(n);
         if (mrg.params.area_bins > 0) {
-          const auto bins = r.list<double>(jn, "bins", [&](const ojson& v, const std::string& where) {
-            return r.f64(v, where);
+          const auto bins = r.list<double>(jn, "bins", [&](const ojson& v, const std::string& at) {
+            return r.f64(v, at);
           });
           if (bins.size() != mrg.params.area_bins)
             r.fail(fmt::format("{}.bins has {} values, not {}", nw, bins.size(), mrg.params.area_bins));
