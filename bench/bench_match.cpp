@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "../tests/match/mrg_builder.h"
+#include "bench_util.h"
 #include "common/error.h"
 #include "match/match.h"
 #include "reeb/mrg_io.h"
@@ -28,6 +29,9 @@
 
 namespace fs = std::filesystem;
 using namespace topomatch;
+
+using bench::quantile;
+using bench::thread_us;
 
 namespace {
 
@@ -68,19 +72,6 @@ std::vector<Mrg> random_collection() {
     out.push_back(testing::random_mrg(seed, o));
   }
   return out;
-}
-
-// CPU time of this thread: unlike wall time, not inflated when the machine is
-// shared and the process is preempted mid-match.
-double thread_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "common/error.h"
 #include "db/eval.h"
 #include "match/match.h"
@@ -35,6 +36,9 @@
 
 namespace fs = std::filesystem;
 using namespace topomatch;
+
+using bench::quantile;
+using bench::thread_us;
 
 namespace {
 
@@ -76,18 +80,6 @@ Collection load_collection(const fs::path& dir, const PipelineOptions& opt) {
     if (!cached.empty()) save_mrg(cached, out.mrgs[i], false);
   });
   return out;
-}
-
-double thread_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
 LabelRule parse_label_rule(const std::string& s) {

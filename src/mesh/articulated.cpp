@@ -14,6 +14,7 @@
 #include "mesh/generate.h"
 #include "mesh/components.h"
 #include "mesh/io.h"
+#include "mesh/random.h"
 #include "mesh/modify.h"
 #include "mesh/synth.h"
 
@@ -21,21 +22,7 @@ namespace topomatch {
 
 namespace {
 
-// SplitMix64, as in synth.cpp: portable, so collections match across platforms.
-class Rng {
-public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(next() >> 11) * 0x1.0p-53); }
-
-private:
-  std::uint64_t state_;
-};
+using Rng = SplitMix64;
 
 constexpr double kDegree = std::numbers::pi / 180;
 

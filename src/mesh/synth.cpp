@@ -11,28 +11,13 @@
 #include "common/safe_write.h"
 #include "mesh/generate.h"
 #include "mesh/io.h"
+#include "mesh/random.h"
 
 namespace topomatch {
 
 namespace {
 
-// SplitMix64: small, portable, and the same on every standard library
-// (std:: distributions are not), so collections match across platforms.
-class Rng {
-public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(next() >> 11) * 0x1.0p-53); }
-  unsigned integer(unsigned lo, unsigned hi) { return lo + static_cast<unsigned>(next() % (hi - lo + 1)); }
-
-private:
-  std::uint64_t state_;
-};
+using Rng = SplitMix64;
 
 unsigned scaled(double base, double detail, unsigned lo, unsigned hi) {
   return std::clamp(static_cast<unsigned>(std::lround(base * detail)), lo, hi);
