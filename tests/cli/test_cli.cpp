@@ -10,6 +10,7 @@
 
 #include "mesh/generate.h"
 #include "mesh/io.h"
+#include "cli/cli_run.h"
 #include "testing/testing.h"
 
 namespace fs = std::filesystem;
@@ -17,36 +18,11 @@ namespace fs = std::filesystem;
 namespace topomatch {
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = testing::CliResult;
+using testing::q;
+using testing::read_file;
 
-// Quoted for the shell (test paths hold no single quote).
-std::string q(const fs::path& p) {
-  std::ostringstream s;
-  s << "'" << p.string() << "'";
-  return s.str();
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run(const std::string& args, const fs::path& dir) {
-  std::ostringstream cmd;
-  cmd << "'" << TOPOMATCH_EXE << "' " << args << " >'" << (dir / "out.txt").string() << "' 2>'"
-      << (dir / "err.txt").string() << "' </dev/null";
-  int status = std::system(cmd.str().c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir / "out.txt");
-  r.err = read_file(dir / "err.txt");
-  return r;
-}
+Result run(const std::string& args, const fs::path& dir) { return testing::run_topomatch(args, dir); }
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;

@@ -15,6 +15,7 @@
 
 #include "mesh/generate.h"
 #include "mesh/io.h"
+#include "cli/cli_run.h"
 #include "testing/testing.h"
 
 namespace fs = std::filesystem;
@@ -22,19 +23,9 @@ namespace fs = std::filesystem;
 namespace topomatch {
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Result = testing::CliResult;
+using testing::q;
+using testing::read_file;
 
 // Address space for one run: 1.5 GB, far below what the defects took
 // (3.1 GB, 6.4 GB) and above what any case needs when handled. Sanitizer
@@ -46,16 +37,9 @@ constexpr const char* kLimit = "ulimit -v 1500000; ";
 #endif
 
 Result run(const std::string& args, const fs::path& dir) {
-  std::ostringstream cmd;
   // Run in `dir`, so that a relative output such as a file named "-" would land there.
-  cmd << "cd " << q(dir) << " && bash -c \"" << kLimit << "exec '" << TOPOMATCH_EXE << "' " << args << "\" >" << q(dir / "out.txt")
-      << " 2>" << q(dir / "err.txt") << " </dev/null";
-  const int status = std::system(cmd.str().c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir / "out.txt");
-  r.err = read_file(dir / "err.txt");
-  return r;
+  return testing::run_shell("cd " + q(dir) + " && bash -c \"" + kLimit + "exec '" + TOPOMATCH_EXE + "' " + args + "\"",
+                            dir);
 }
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }

@@ -14,6 +14,7 @@
 
 #include "mesh/generate.h"
 #include "mesh/io.h"
+#include "cli/cli_run.h"
 #include "testing/testing.h"
 
 namespace fs = std::filesystem;
@@ -21,25 +22,9 @@ namespace fs = std::filesystem;
 namespace topomatch {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = testing::CliResult;
 
-CliRun run(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "out.txt", err = dir / "err.txt";
-  const std::string cmd = "'" + std::string(TOPOMATCH_EXE) + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream o, e;
-  o << std::ifstream(out).rdbuf();
-  e << std::ifstream(err).rdbuf();
-  r.out = o.str();
-  r.err = e.str();
-  return r;
-}
+CliRun run(const std::string& args, const fs::path& dir) { return testing::run_topomatch(args, dir); }
 
 TEST(Presets, DefaultPaperAndOverridesAreRecorded) {
   const fs::path dir = testing::scratch_dir();
