@@ -352,9 +352,11 @@ void write_pr_tsv(const EvalResult& result, const std::filesystem::path& path);
 
 // ---------------------------------------------------------------- pictures (docs/rendering.md)
 
-/// mu_n on a mesh with the K - 1 inner boundaries of `contours` equal ranges.
+/// mu_n on a mesh with the K - 1 inner boundaries of `contours` equal ranges,
+/// and the colour bar of `picture` (its title and normalisation are set from
+/// pipeline.scalar_function: "mu_n" or "height_n").
 Image picture_mu(const std::filesystem::path& mesh_file, std::uint32_t contours, const RenderOptions& view,
-                 const PipelineOptions& pipeline = {});
+                 const PipelineOptions& pipeline = {}, ScalarPictureOptions picture = {});
 
 /// One MRG level (0 = coarsest) over its mesh. Throws InputError before any
 /// work if the level does not exist for pipeline.rnum.

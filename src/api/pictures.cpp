@@ -122,9 +122,16 @@ Image draw_sheet(const std::string& query_path, const std::string& query_caption
 }  // namespace
 
 Image picture_mu(const fs::path& mesh_file, std::uint32_t contours, const RenderOptions& view,
-                 const PipelineOptions& pipeline) {
+                 const PipelineOptions& pipeline, ScalarPictureOptions picture) {
   const PipelineResult r = build_mrg_from_file(mesh_file, pipeline);
-  return render_scalar(r.mesh, r.mrg.vertex_mu_n, contours, view);
+  if (pipeline.scalar_function == ScalarFunction::mu) {
+    picture.title = "mu_n";
+    picture.normalisation = "mu_n = (mu - min mu) / max mu, paper 4.1";
+  } else {
+    picture.title = "height_n";
+    picture.normalisation.clear();
+  }
+  return render_scalar_picture(r.mesh, r.mrg.vertex_mu_n, contours, view, picture);
 }
 
 Image picture_mrg(const fs::path& mesh_file, std::uint32_t level, const RenderOptions& view,

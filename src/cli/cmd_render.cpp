@@ -94,15 +94,22 @@ void add_mu(CLI::App* render, Actions& actions) {
   struct Args {
     std::string mesh;
     std::uint32_t contours = 16;
+    bool legend = true;
+    std::string color_scale = "unit";
     Common common;
     PipelineOptions pipeline;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd =
-      render->add_subcommand("mu", "mu_n on the mesh, red (low) to blue (high), range boundaries as contours");
+  CLI::App* cmd = render->add_subcommand(
+      "mu", "mu_n on the mesh, red (low) to blue (high), range boundaries as contours, with a colour bar");
   cmd->add_option("MESH", args->mesh, "Mesh file")->required();
   cmd->add_option("--contours", args->contours, "Number K of equal mu_n ranges whose K - 1 boundaries are drawn")
       ->check(in_range(0u, 4096u))
+      ->capture_default_str();
+  cmd->add_flag("!--no-legend", args->legend, "Leave out the colour bar and its note (the picture as in the paper)");
+  cmd->add_option("--color-scale", args->color_scale,
+                  "unit: colours mean the same values in every picture; values: stretched over the values present")
+      ->check(CLI::IsMember({"unit", "values"}))
       ->capture_default_str();
   add_common(cmd, args->common);
   add_view(cmd, args->common);
@@ -111,7 +118,10 @@ void add_mu(CLI::App* render, Actions& actions) {
     const RenderOptions o = view_options(args->common, 800, 600);
     PipelineOptions pipeline = args->pipeline;
     pipeline.on_stage = stage_progress(args->mesh);
-    const Image image = api::picture_mu(args->mesh, args->contours, o, pipeline);
+    ScalarPictureOptions picture;
+    picture.legend = args->legend;
+    picture.scale = args->color_scale == "values" ? ColorScale::values : ColorScale::unit;
+    const Image image = api::picture_mu(args->mesh, args->contours, o, pipeline, picture);
     end_stage_progress();
     write(args->common, image);
   };

@@ -173,22 +173,6 @@ Image render_plain(const TriMesh& mesh, const RenderOptions& options) {
   return rasterize(mesh, MeshPaint{}, cam, options);
 }
 
-Image render_scalar(const TriMesh& mesh, const std::vector<double>& values, std::uint32_t range_count,
-                    const RenderOptions& options) {
-  const Camera cam = fit_camera(mesh, options.width, options.height, options);
-  if (values.size() != mesh.vertex_count()) {
-    throw InputError(fmt::format("render mu: {} values for {} vertices", values.size(), mesh.vertex_count()));
-  }
-  if (range_count > 4096) throw InputError("render mu: at most 4096 ranges can be drawn");
-  MeshPaint paint;
-  paint.vertex_colors.reserve(values.size());
-  for (double v : values) paint.vertex_colors.push_back(scalar_color(v));
-  std::vector<double> levels;
-  for (std::uint32_t k = 1; k < range_count; ++k) levels.push_back(static_cast<double>(k) / range_count);
-  paint.lines = contour_segments(mesh, values, levels);
-  return rasterize(mesh, paint, cam, options);
-}
-
 GraphView graph_view(const Mrg& mrg, const TriMesh& mesh, std::uint32_t level) {
   if (mrg.level_offsets.size() < 2 || level + 1 >= mrg.level_offsets.size()) {
     throw InputError(fmt::format("render mrg: level {} does not exist (the MRG has levels 0 to {})", level,

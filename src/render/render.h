@@ -76,6 +76,46 @@ std::vector<std::array<Vec3, 2>> contour_segments(const TriMesh& mesh, const std
 Image render_scalar(const TriMesh& mesh, const std::vector<double>& values, std::uint32_t range_count,
                     const RenderOptions& options = {});
 
+/// How a scalar picture maps values to colours.
+enum class ColorScale {
+  unit,    ///< value v gets scalar_color(v): the colours mean the same in every picture
+  values,  ///< the values present are stretched over the whole ramp: min red, max blue
+};
+
+/// What render_scalar_picture draws besides the mesh.
+struct ScalarPictureOptions {
+  bool legend = true;  ///< a colour bar at the right and, if needed, a note under the mesh
+  ColorScale scale = ColorScale::unit;
+  std::string title = "mu_n";  ///< above the colour bar
+  std::string normalisation;   ///< how the values were normalised, added to the note when it has one
+};
+
+/// A colour bar as plain data: which values its ends stand for, where the
+/// values present lie on it, and its labels.
+struct ScalarLegend {
+  double bar_low = 0, bar_high = 1;                   ///< values at the red (bottom) and blue (top) ends
+  double present_low = 0, present_high = 0;           ///< smallest and largest value present
+  std::vector<std::pair<double, std::string>> ticks;  ///< value on the bar and its label, bottom first
+  std::string note;                                   ///< under the mesh; empty when nothing needs saying
+};
+
+/// The legend of `values` (non-empty, finite) under `scale`. With the unit
+/// scale the bar spans [0, 1] and, when the values stop short of an end
+/// (mu_n = (mu - min mu) / max mu never reaches 1, paper section 4.1), the
+/// note says which end is not reached and the values present. With the values scale the bar spans
+/// [min, max] of the values (a constant field spans [v - 0.5, v + 0.5]).
+/// Throws InputError on empty or non-finite values.
+ScalarLegend scalar_legend(const std::vector<double>& values, ColorScale scale);
+
+/// render_scalar with a legend and a choice of colour scale (`topomatch render
+/// mu`). The range boundaries are always drawn at the values k / K, whatever
+/// the colour scale. With legend off and the unit scale the pixels equal
+/// render_scalar's. The mesh gets the picture less a colour-bar column (and a
+/// note line when the legend has a note). Throws as render_scalar, and
+/// InputError if a legend is asked for on a picture under 160 x 100 pixels.
+Image render_scalar_picture(const TriMesh& mesh, const std::vector<double>& values, std::uint32_t range_count,
+                            const RenderOptions& options = {}, const ScalarPictureOptions& picture = {});
+
 /// One level of an MRG laid over its mesh, as plain data.
 struct GraphView {
   std::vector<std::int32_t> triangle_node;  ///< per triangle: node index, or -1 (not drawn as a T-set)

@@ -89,6 +89,27 @@ TEST(Usability, RenderRefusesANameOfAnotherPictureFormat) {
   EXPECT_EQ(run("render mu " + q(dir / "t.off") + " -o " + q(dir / "out.PNG"), dir).code, 0);
 }
 
+TEST(Usability, RenderMuHasAColourBarThatCanBeLeftOut) {
+  fs::path dir = testing::scratch_dir();
+  save_mesh(dir / "t.off", make_torus(1.0, 0.4, 24, 8));
+  const std::string mesh = q(dir / "t.off") + " --width 320 --height 200 -o ";
+  ASSERT_EQ(run("render mu " + mesh + q(dir / "bar.png"), dir).code, 0);
+  ASSERT_EQ(run("render mu --no-legend " + mesh + q(dir / "plain.png"), dir).code, 0);
+  ASSERT_EQ(run("render mu --color-scale values " + mesh + q(dir / "values.png"), dir).code, 0);
+  auto bytes = [&](const char* name) {
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(bytes("bar.png"), bytes("plain.png"));
+  EXPECT_NE(bytes("bar.png"), bytes("values.png"));
+  Result bad = run("render mu --color-scale log " + mesh + q(dir / "x.png"), dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "--color-scale")) << bad.err;
+  Result tiny = run("render mu " + q(dir / "t.off") + " --width 100 --height 80 -o " + q(dir / "tiny.png"), dir);
+  EXPECT_NE(tiny.code, 0);
+  EXPECT_TRUE(contains(tiny.err, "--no-legend")) << tiny.err;
+}
+
 TEST(Usability, InfoTimesHaveNoTrailingComma) {
   fs::path dir = testing::scratch_dir();
   save_mesh(dir / "t.off", make_torus(1.0, 0.4, 24, 8));
