@@ -1,6 +1,7 @@
 #include "render/cairo_util.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.h"
 
@@ -69,6 +70,23 @@ void paint_image(cairo_t* cr, const Image& image, double x, double y) {
 }
 
 void set_color(cairo_t* cr, Color c) { cairo().cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+
+void draw_vertical_ramp(cairo_t* cr, double x, double y, double w, double h,
+                        const std::function<Color(double)>& color_at) {
+  const int steps = std::max(2, static_cast<int>(h));
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  for (int s = 0; s < steps; ++s) {
+    set_color(cr, color_at((s + 0.5) / steps));
+    const double y_top = y + h * (steps - s - 1) / steps;
+    cairo().cairo_rectangle(cr, x, std::floor(y_top), w, std::ceil(h / steps) + 1);
+    cairo().cairo_fill(cr);
+  }
+  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  cairo().cairo_set_line_width(cr, 1.0);
+  set_color(cr, {0.35, 0.35, 0.35});
+  cairo().cairo_rectangle(cr, x - 0.5, y - 0.5, w + 1, h + 1);
+  cairo().cairo_stroke(cr);
+}
 
 void set_font(cairo_t* cr, double size, bool bold) {
   cairo().cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,

@@ -3,6 +3,7 @@
 // objects, Image <-> cairo surface conversion, text placement. Every cairo
 // call goes through the table of render/cairo_api.h (loaded on first use).
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,12 @@ Canvas make_canvas(int width, int height, Color background, const char* what);
 void paint_image(cairo_t* cr, const Image& image, double x, double y);
 
 void set_color(cairo_t* cr, Color c);
+
+/// A vertical colour bar: the rectangle (x, y, w, h) filled in one-pixel
+/// rows with color_at(t), t = 0 at the bottom to 1 at the top, then framed in
+/// grey. Used by the similarity matrix's legend and the mu picture's.
+void draw_vertical_ramp(cairo_t* cr, double x, double y, double w, double h,
+                        const std::function<Color(double)>& color_at);
 
 enum class Align { left, center, right };
 

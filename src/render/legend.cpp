@@ -61,22 +61,6 @@ Layout legend_layout(const RenderOptions& o, bool has_note) {
   return l;
 }
 
-void draw_bar(cairo_t* cr, const Layout& l) {
-  const int steps = std::max(2, static_cast<int>(l.bar_h));
-  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-  for (int s = 0; s < steps; ++s) {
-    set_color(cr, scalar_color((s + 0.5) / steps));
-    const double y_top = l.bar_y + l.bar_h * (steps - s - 1) / steps;
-    cairo().cairo_rectangle(cr, l.bar_x, std::floor(y_top), l.bar_w, std::ceil(l.bar_h / steps) + 1);
-    cairo().cairo_fill(cr);
-  }
-  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  cairo().cairo_set_line_width(cr, 1.0);
-  set_color(cr, {0.35, 0.35, 0.35});
-  cairo().cairo_rectangle(cr, l.bar_x - 0.5, l.bar_y - 0.5, l.bar_w + 1, l.bar_h + 1);
-  cairo().cairo_stroke(cr);
-}
-
 // Ticks and labels right of the bar; a bracket left of it over the values present.
 void draw_marks(cairo_t* cr, const Layout& l, const ScalarLegend& legend) {
   const Color ink{0.1, 0.1, 0.1};
@@ -100,7 +84,7 @@ void draw_marks(cairo_t* cr, const Layout& l, const ScalarLegend& legend) {
 
 void draw_legend(cairo_t* cr, const Layout& l, const ScalarLegend& legend, const ScalarPictureOptions& picture,
                  const RenderOptions& o) {
-  draw_bar(cr, l);
+  draw_vertical_ramp(cr, l.bar_x, l.bar_y, l.bar_w, l.bar_h, scalar_color);
   draw_marks(cr, l, legend);
   set_color(cr, {0.1, 0.1, 0.1});
   set_font(cr, l.font, true);

@@ -188,21 +188,10 @@ Image render_matrix(const std::vector<std::vector<double>>& matrix, const std::v
   const double bar_w = font * 1.4;
   const double bar_h = std::min(side, 16.0 * font);
   const double bar_y = L.y;
-  const int steps = std::max(2, static_cast<int>(bar_h));
-  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-  for (int s = 0; s < steps; ++s) {
-    const double v = options.floor + (1.0 - options.floor) * (s + 0.5) / steps;
-    const double grey = matrix_grey(v, options.floor);
-    cairo().cairo_set_source_rgb(cr, grey, grey, grey);
-    const double y_top = bar_y + bar_h * (steps - s - 1) / steps;
-    cairo().cairo_rectangle(cr, bar_x, std::floor(y_top), bar_w, std::ceil(bar_h / steps) + 1);
-    cairo().cairo_fill(cr);
-  }
-  cairo().cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  cairo().cairo_set_line_width(cr, 1.0);
-  set_color(cr, {0.35, 0.35, 0.35});
-  cairo().cairo_rectangle(cr, bar_x - 0.5, bar_y - 0.5, bar_w + 1, bar_h + 1);
-  cairo().cairo_stroke(cr);
+  draw_vertical_ramp(cr, bar_x, bar_y, bar_w, bar_h, [&](double t) {
+    const double grey = matrix_grey(options.floor + (1.0 - options.floor) * t, options.floor);
+    return Color{grey, grey, grey};
+  });
   set_font(cr, font * 0.9);
   set_color(cr, ink);
   for (int k = 0; k <= 4; ++k) {
