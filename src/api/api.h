@@ -27,7 +27,9 @@
 #include "db/eval.h"
 #include "db/index.h"
 #include "db/matrix.h"
+#include "db/merge.h"
 #include "db/search.h"
+#include "db/shards.h"
 #include "match/correspond.h"
 #include "match/match.h"
 #include "mesh/mesh.h"
@@ -170,10 +172,20 @@ std::vector<std::string> remove_models(const std::filesystem::path& database, co
 /// (matrix rows and .cla ids are names). Returns the model's path.
 std::string rename_model(const std::filesystem::path& database, const std::string& item, const std::string& name);
 
+/// Merges database shards into `database` (db/merge.h's merge_databases:
+/// newest row per path, conflicts and damaged rows listed, nothing written
+/// unless every shard has the target's schema version and parameters).
+/// `progress` gets rows done, on the calling thread.
+MergeSummary merge_shards(const std::filesystem::path& database, const std::vector<std::filesystem::path>& shards,
+                          const ProgressFn& progress = {});
+
 // ---------------------------------------------------------------- searching a database
 
 struct DatabaseSearchOptions {
   std::filesystem::path database = default_database_name;
+  /// More databases searched together with `database` as one (shards of a
+  /// collection, db/shards.h: same parameters, no path in two of them).
+  std::vector<std::filesystem::path> more_databases;
   Descriptor descriptor = Descriptor::mrg;
   SearchOptions search;  ///< k, pruning by the SIM upper bound, matcher options
 };
@@ -187,9 +199,15 @@ struct DatabaseSearch {
   MrgParams mrg_params;     ///< the database's MRG parameters (the query's MRG was built with them)
   SearchResult result;
   double load_ms = 0, query_ms = 0, search_ms = 0;
+  std::vector<std::string> databases;   ///< the files searched, in the order given
+  std::vector<std::uint32_t> shard_of;  ///< entries.size(): the index in `databases` holding each entry
 
   const Entry& entry(const SearchHit& hit) const { return entries[hit.entry]; }
+  const std::string& database_of(const SearchHit& hit) const { return databases[shard_of[hit.entry]]; }
 };
+
+/// options.database followed by options.more_databases.
+std::vector<std::filesystem::path> database_files(const DatabaseSearchOptions& options);
 
 /// Top-k of a query given as text: a mesh file, an MRG file or the name of a
 /// model in the database (db/query.h's resolve_query).
@@ -224,20 +242,30 @@ struct ModelSummary {
 /// (an HTTP service). Immutable once built: share it by shared_ptr, so that a
 /// search keeps the snapshot it started with while a newer one replaces it.
 struct ResidentDatabase {
-  std::filesystem::path path;
+  std::vector<std::filesystem::path> paths;  ///< one database, or the shards read as one (db/shards.h)
   DatabaseParams params;
   Descriptor descriptor = Descriptor::mrg;
-  std::vector<Entry> entries;        ///< Database::load_entries order: (name, path)
-  std::vector<ModelSummary> models;  ///< entries.size(), models[i] describes entries[i]
+  std::vector<Entry> entries;           ///< DatabaseSet::load_entries order: (name, path)
+  std::vector<ModelSummary> models;     ///< entries.size(), models[i] describes entries[i]
+  std::vector<std::uint32_t> shard_of;  ///< entries.size(): the index in `paths` of each entry's database
   std::size_t models_without_descriptor = 0;
-  DatabaseVersion version;  ///< taken after reading (a commit during the read may be seen only at the next change)
+  /// One per path, taken after reading (a commit during the read may be seen only at the next change).
+  std::vector<DatabaseVersion> versions;
   double load_ms = 0;
+
+  /// "a.db", or "a.db + b.db" for shards (messages, JSON).
+  std::string label() const;
+  /// True if one of the files has changed since it was read.
+  bool changed() const;
 };
 
-/// Reads the searchable entries of the database at `path` with their row
-/// statistics (Database::open, load_entries and records, one read each).
-/// Throws DatabaseError as Database::open and load_entries.
+/// Reads the searchable entries of the database at `path` (or of the shards
+/// at `paths`, as one: DatabaseSet) with their row statistics
+/// (Database::open, load_entries and records, one read each). Throws
+/// DatabaseError as Database::open and DatabaseSet::load_entries.
 std::shared_ptr<const ResidentDatabase> open_resident_database(const std::filesystem::path& path,
+                                                               Descriptor descriptor = Descriptor::mrg);
+std::shared_ptr<const ResidentDatabase> open_resident_database(std::span<const std::filesystem::path> paths,
                                                                Descriptor descriptor = Descriptor::mrg);
 
 /// A search over a resident database: the snapshot searched, the hits
@@ -291,26 +319,28 @@ PartComparison compare_resident(const ResidentDatabase& db, const CompareSide& a
 
 // ---------------------------------------------------------------- matrix and evaluation
 
-/// The entries of `db` holding `descriptor`, checked to have unique names
-/// (matrix rows and .cla ids are names). Throws InputError naming both files
-/// of a repeated name, or if no model has the descriptor.
-std::vector<Entry> entries_with_unique_names(const Database& db, Descriptor descriptor);
+/// The entries of `dbs` holding `descriptor`, checked to have unique names
+/// (matrix rows and .cla ids are names; across shards too). Throws InputError
+/// naming both files of a repeated name, or if no model has the descriptor.
+std::vector<Entry> entries_with_unique_names(const DatabaseSet& dbs, Descriptor descriptor);
 
-/// All-pairs similarity of the models of a database. `progress` gets rows
-/// finished, serialised.
+/// All-pairs similarity of the models of a database, or of shards read as one
+/// (`more_databases`, db/shards.h). `progress` gets rows finished, serialised.
 SimilarityMatrix database_matrix(const std::filesystem::path& database, Descriptor descriptor,
-                                 const MatchOptions& options = {}, const ProgressFn& progress = {});
+                                 const MatchOptions& options = {}, const ProgressFn& progress = {},
+                                 const std::vector<std::filesystem::path>& more_databases = {});
 
 /// Where the similarities of an evaluation come from: a matrix TSV, or a
 /// database whose all-pairs matrix is computed.
 struct EvaluationOptions {
-  std::filesystem::path classes;              ///< PSB .cla classification (required)
-  std::filesystem::path matrix;               ///< matrix file (TSV, PSB .matrix, SHREC; db/benchmark.h); or
-  std::optional<MatrixFormat> matrix_format;  ///< the matrix file's format; unset: read_matrix's guess
-  std::filesystem::path ids;                  ///< optional name -> benchmark id file (read_id_map)
-  std::filesystem::path database;             ///< a database (exactly one of the two)
-  Descriptor descriptor = Descriptor::mrg;    ///< with a database
-  MatchOptions match;                         ///< with a database and the MRG descriptor
+  std::filesystem::path classes;                      ///< PSB .cla classification (required)
+  std::filesystem::path matrix;                       ///< matrix file (TSV, PSB .matrix, SHREC; db/benchmark.h); or
+  std::optional<MatrixFormat> matrix_format;          ///< the matrix file's format; unset: read_matrix's guess
+  std::filesystem::path ids;                          ///< optional name -> benchmark id file (read_id_map)
+  std::filesystem::path database;                     ///< a database (exactly one of the two)
+  std::vector<std::filesystem::path> more_databases;  ///< shards read with `database` as one (db/shards.h)
+  Descriptor descriptor = Descriptor::mrg;            ///< with a database
+  MatchOptions match;                                 ///< with a database and the MRG descriptor
   EvalOptions eval;
 };
 

@@ -115,7 +115,8 @@ namespace {
 
 /// What a search JSON says, from wherever the entries came.
 struct SearchView {
-  std::string database;
+  std::vector<std::string> databases;
+  std::span<const std::uint32_t> shard_of;  ///< entries.size(): index into databases
   Descriptor descriptor;
   std::size_t k;
   std::span<const Entry> entries;
@@ -130,9 +131,11 @@ nlohmann::json search_view_json(const std::string& query, const SearchView& s) {
     const Entry& e = s.entries[s.result.hits[i].entry];
     results.push_back(
         {{"rank", i + 1}, {"name", e.name}, {"similarity", s.result.hits[i].similarity}, {"path", e.path}});
+    // Shards searched as one: which file holds each result.
+    if (s.databases.size() > 1) results.back()["database"] = s.databases[s.shard_of[s.result.hits[i].entry]];
   }
   return {{"query", query},
-          {"database", s.database},
+          {"database", s.databases.size() == 1 ? nlohmann::json(s.databases.front()) : nlohmann::json(s.databases)},
           {"descriptor", descriptor_name(s.descriptor)},
           {"k", s.k},
           {"models", s.entries.size()},
@@ -153,13 +156,37 @@ nlohmann::json side_json(const TriMesh& mesh, const std::vector<PartPair>& parts
 }  // namespace
 
 nlohmann::json search_json(const std::string& query, const DatabaseSearchOptions& options, const DatabaseSearch& s) {
-  return search_view_json(query, {options.database.string(), options.descriptor, options.search.k, s.entries,
+  return search_view_json(query, {s.databases, s.shard_of, options.descriptor, options.search.k, s.entries,
                                   s.models_without_descriptor, s.result, s.load_ms, s.query_ms, s.search_ms});
 }
 
 nlohmann::json search_json(const std::string& query, const SearchOptions& options, const ResidentSearch& s) {
-  return search_view_json(query, {s.db->path.string(), s.db->descriptor, options.k, s.db->entries,
+  std::vector<std::string> files;
+  for (const std::filesystem::path& p : s.db->paths) files.push_back(p.string());
+  return search_view_json(query, {files, s.db->shard_of, s.db->descriptor, options.k, s.db->entries,
                                   s.db->models_without_descriptor, s.result, 0.0, s.query_ms, s.search_ms});
+}
+
+namespace {
+
+nlohmann::json version_json(const RowVersion& v) {
+  return {{"database", v.database}, {"hash", v.hash}, {"indexed_at", v.indexed_at}};
+}
+
+}  // namespace
+
+nlohmann::json merge_json(const MergeSummary& m) {
+  nlohmann::json conflicts = nlohmann::json::array();
+  for (const MergeConflict& c : m.conflicts) {
+    nlohmann::json others = nlohmann::json::array();
+    for (const RowVersion& v : c.others) others.push_back(version_json(v));
+    conflicts.push_back({{"path", c.path}, {"kept", version_json(c.kept)}, {"others", std::move(others)}});
+  }
+  nlohmann::json damaged = nlohmann::json::array();
+  for (const DamagedRow& d : m.damaged) damaged.push_back({{"database", d.database}, {"path", d.path}});
+  return {{"shards", m.shards},           {"rows", m.rows},   {"written", m.written},
+          {"unchanged", m.unchanged},     {"older", m.older}, {"conflicts", std::move(conflicts)},
+          {"damaged", std::move(damaged)}};
 }
 
 nlohmann::json parts_json(const std::string& a, const std::string& b, const PartComparison& c) {

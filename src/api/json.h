@@ -57,8 +57,10 @@ nlohmann::json matrix_json(const std::vector<std::string>& inputs, const Similar
 /// `db list --json`: per model "name", "path", "ok", "error", "vertices", "rnodes".
 nlohmann::json models_json(const std::vector<ModelRecord>& rows);
 
-/// `search --json`: the query, the database, the descriptor, k, counts,
-/// times and the ranked results (rank, name, similarity, path).
+/// `search --json`: the query, the database (its file; an array of the
+/// files for shards searched as one), the descriptor, k, counts, times and
+/// the ranked results (rank, name, similarity, path; and "database", the
+/// file holding it, when several were searched).
 nlohmann::json search_json(const std::string& query, const DatabaseSearchOptions& options,
                            const DatabaseSearch& search);
 
@@ -84,6 +86,11 @@ nlohmann::json mesh_json(const TriMesh& mesh);
 /// counted (a class filter).
 nlohmann::json models_json(const ResidentDatabase& db, std::size_t offset, std::size_t limit,
                            const std::vector<bool>& selected = {});
+
+/// `db merge --json`: "shards", "rows", "written", "unchanged", "older",
+/// "conflicts" ([{"path", "kept": {"database", "hash", "indexed_at"},
+/// "others": [...]}]) and "damaged" ([{"database", "path"}]).
+nlohmann::json merge_json(const MergeSummary& summary);
 
 /// `eval --json`: the overall statistics, "source", "descriptor" (with a
 /// database), "classes", counts, "per_class" and "pr".

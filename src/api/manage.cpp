@@ -1,4 +1,4 @@
-// Managing a database: listing, removing and renaming its models.
+// Managing a database: listing, removing and renaming its models; merging shards.
 
 #include <fmt/format.h>
 
@@ -61,6 +61,11 @@ std::string rename_model(const std::filesystem::path& database, const std::strin
       throw InputError(fmt::format("{}: the name '{}' is already the model {}'s", database.string(), name, r.path));
   open_to_change(database).rename(path, name);
   return path;
+}
+
+MergeSummary merge_shards(const std::filesystem::path& database, const std::vector<std::filesystem::path>& shards,
+                          const ProgressFn& progress) {
+  return merge_databases(database, shards, MergeOptions{}, progress);
 }
 
 }  // namespace topomatch::api

@@ -56,23 +56,41 @@ DatabaseVersion database_version(const std::filesystem::path& path) {
   return v;
 }
 
+std::string ResidentDatabase::label() const {
+  std::string out;
+  for (const std::filesystem::path& p : paths) out += (out.empty() ? "" : " + ") + p.string();
+  return out;
+}
+
+bool ResidentDatabase::changed() const {
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    if (database_version(paths[i]) != versions[i]) return true;
+  return false;
+}
+
 std::shared_ptr<const ResidentDatabase> open_resident_database(const std::filesystem::path& path,
+                                                               Descriptor descriptor) {
+  return open_resident_database(std::span(&path, 1), descriptor);
+}
+
+std::shared_ptr<const ResidentDatabase> open_resident_database(std::span<const std::filesystem::path> paths,
                                                                Descriptor descriptor) {
   Stopwatch watch;
   auto out = std::make_shared<ResidentDatabase>();
   std::map<std::string, ModelSummary> by_path;
   {
-    Database db = Database::open(path);
-    out->path = path;
-    out->params = db.params();
+    const DatabaseSet dbs = DatabaseSet::open(paths);
+    out->paths.assign(paths.begin(), paths.end());
+    out->params = dbs.params();
     out->descriptor = descriptor;
-    out->entries = db.load_entries(descriptor, &out->models_without_descriptor);
-    for (const ModelRecord& r : db.records(/*with_blobs=*/false))
-      by_path[r.path] = {r.stats, r.rnodes, r.size, r.build_ms};
+    out->entries = dbs.load_entries(descriptor, &out->models_without_descriptor, true, &out->shard_of);
+    for (std::size_t i = 0; i < dbs.size(); ++i)
+      for (const ModelRecord& r : dbs.database(i).records(/*with_blobs=*/false))
+        by_path[r.path] = {r.stats, r.rnodes, r.size, r.build_ms};
   }
   // After closing: opening and closing may touch the write-ahead log (SQLite
   // checkpoints it), which is no change of content.
-  out->version = database_version(path);
+  for (const std::filesystem::path& p : paths) out->versions.push_back(database_version(p));
   out->models.reserve(out->entries.size());
   for (const Entry& e : out->entries) {
     auto it = by_path.find(e.path);  // absent only if a row changed between the two reads
@@ -91,7 +109,7 @@ ResidentSearch search_resident(std::shared_ptr<const ResidentDatabase> db, const
   Stopwatch watch;
   ResidentSearch out;
   const Entry* entry = find_model(name, db->entries);
-  if (!entry) throw InputError(fmt::format("{}: no model of this name in {}", name, db->path.string()));
+  if (!entry) throw InputError(fmt::format("{}: no model of this name in {}", name, db->label()));
   const Query query = query_of_entry(*entry);
   out.query_label = fmt::format("{} ({})", name, entry->path);
   out.query_ms = watch.lap();

@@ -36,7 +36,7 @@ void print_eval(const EvalResult& r, std::FILE* to = stdout) {
 void add_eval_command(CLI::App& app, Registry& registry) {
   struct Args {
     std::string classes;
-    std::string db;
+    std::vector<std::string> dbs;
     std::string matrix;
     std::string descriptor = "mrg";
     std::string pr_out;
@@ -47,7 +47,8 @@ void add_eval_command(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", "Princeton Shape Benchmark retrieval statistics");
   cmd->add_option("--classes", args->classes, "Classification in PSB .cla format")->required();
-  auto* db_opt = cmd->add_option("--db", args->db, "Database to compare all pairs of");
+  auto* db_opt = cmd->add_option("--db", args->dbs, "Database to compare all pairs of; repeat for shards read as one")
+                     ->allow_extra_args(false);
   auto* matrix_opt = cmd->add_option("--matrix", args->matrix,
                                      "Matrix file from `topomatch matrix` or a benchmark: TSV, PSB .matrix or SHREC");
   cmd->add_option("--matrix-format", args->matrix_format,
@@ -63,20 +64,23 @@ void add_eval_command(CLI::App& app, Registry& registry) {
   registry[cmd] = [args, cmd] {
     if (args->json && args->pr_out == "-")
       throw CLI::ValidationError("--pr-out", "- would mix the curve with --json on standard output; give a file");
-    if (args->db.empty() == args->matrix.empty())
+    if (args->dbs.empty() == args->matrix.empty())
       throw CLI::RequiredError("eval: give one of --db or --matrix", CLI::ExitCodes::RequiredError);
     api::EvaluationOptions options;
     options.classes = args->classes;
-    options.database = args->db;
+    if (!args->dbs.empty()) {
+      options.database = args->dbs.front();
+      options.more_databases = more_databases(args->dbs);
+    }
     options.matrix = args->matrix;
     if (!args->matrix_format.empty()) options.matrix_format = parse_matrix_format(args->matrix_format);
     options.ids = args->ids;
     options.match = args->match;
-    if (!args->db.empty()) options.descriptor = parse_descriptor(args->descriptor);
+    if (!args->dbs.empty()) options.descriptor = parse_descriptor(args->descriptor);
     Progress progress("matrix rows", 0);
     const api::Evaluation evaluation =
         api::evaluate_retrieval(options, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
-    if (!args->db.empty()) progress.finish();
+    if (!args->dbs.empty()) progress.finish();
     if (!args->pr_out.empty()) api::write_pr_tsv(evaluation.result, args->pr_out);
     if (args->pr_out == "-" && !args->json) {  // standard output holds the curve; the table goes beside it
       std::fflush(stdout);

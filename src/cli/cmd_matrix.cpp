@@ -14,7 +14,7 @@ namespace topomatch::cli {
 
 void add_matrix_command(CLI::App& app, Registry& registry) {
   struct Args {
-    std::string db = default_database_name;
+    std::vector<std::string> dbs{default_database_name};
     std::string output;
     std::string descriptor = "mrg";
     std::string format;
@@ -24,7 +24,7 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "matrix", "Similarity of every pair of models: a TSV matrix, or a PSB or SHREC dissimilarity matrix");
-  cmd->add_option("--db", args->db, "Database file")->capture_default_str();
+  add_databases_flag(*cmd, args->dbs);
   cmd->add_option("-o,--output", args->output, "File to write (- for standard output)")->required();
   cmd->add_option("--format", args->format,
                   "tsv (similarities with names), psb (binary .matrix) or shrec (ASCII) dissimilarities 1 - SIM; "
@@ -38,9 +38,9 @@ void add_matrix_command(CLI::App& app, Registry& registry) {
   registry[cmd] = [args] {
     Stopwatch watch;
     Progress progress("matrix rows", 0);
-    const SimilarityMatrix m =
-        api::database_matrix(args->db, parse_descriptor(args->descriptor), args->match,
-                             [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+    const SimilarityMatrix m = api::database_matrix(
+        args->dbs.front(), parse_descriptor(args->descriptor), args->match,
+        [&](std::size_t done, std::size_t total) { progress.update(done, total); }, more_databases(args->dbs));
     progress.finish();
     api::MatrixFileOptions options;
     if (!args->format.empty()) options.format = parse_matrix_format(args->format);

@@ -1,4 +1,4 @@
-// topomatch search QUERY [--db FILE] [-k 10] [--json] [--descriptor mrg|d2] [--exhaustive]
+// topomatch search QUERY [--db FILE]... [-k 10] [--json] [--descriptor mrg|d2] [--exhaustive]
 
 #include <fmt/format.h>
 
@@ -16,14 +16,16 @@ namespace topomatch::cli {
 namespace {
 
 void print_search(const api::DatabaseSearch& s) {
-  std::printf("%s",
-              fmt::format("query: {}\n{:>4}  {:>10}  {:<20}  {}\n", s.query_label, "rank", "similarity", "name", "path")
-                  .c_str());
+  const bool shards = s.databases.size() > 1;  // then each hit says which file holds it
+  std::printf("%s", fmt::format("query: {}\n{:>4}  {:>10}  {:<20}  {}{}\n", s.query_label, "rank", "similarity", "name",
+                                "path", shards ? "  (database)" : "")
+                        .c_str());
   for (std::size_t i = 0; i < s.result.hits.size(); ++i) {
     const Entry& e = s.entry(s.result.hits[i]);
+    const std::string where = shards ? fmt::format("  ({})", s.database_of(s.result.hits[i])) : "";
     std::printf(
-        "%s",
-        fmt::format("{:>4}  {:>10.6f}  {:<20}  {}\n", i + 1, s.result.hits[i].similarity, e.name, e.path).c_str());
+        "%s", fmt::format("{:>4}  {:>10.6f}  {:<20}  {}{}\n", i + 1, s.result.hits[i].similarity, e.name, e.path, where)
+                  .c_str());
   }
   std::printf("%s", fmt::format("# {} models, {} comparisons, {} saved by the bound, {:.1f} ms\n", s.entries.size(),
                                 s.result.comparisons, s.result.saved, s.search_ms)
@@ -35,7 +37,7 @@ void print_search(const api::DatabaseSearch& s) {
 void add_search_command(CLI::App& app, Registry& registry) {
   struct Args {
     std::string query;
-    std::string db = default_database_name;
+    std::vector<std::string> dbs{default_database_name};
     std::size_t k = 10;
     bool json = false;
     bool exhaustive = false;
@@ -46,7 +48,7 @@ void add_search_command(CLI::App& app, Registry& registry) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("search", "Find the models most similar to a query");
   cmd->add_option("QUERY", args->query, "Mesh file, MRG file, or the name of a model in the database")->required();
-  cmd->add_option("--db", args->db, "Database file")->capture_default_str();
+  add_databases_flag(*cmd, args->dbs);
   cmd->add_option("-k", args->k, "Number of results")->check(in_range<std::size_t>(1))->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   add_descriptor_flag(*cmd, args->descriptor, "Descriptor to compare");
@@ -57,7 +59,8 @@ void add_search_command(CLI::App& app, Registry& registry) {
   add_match_flags(*cmd, args->match);
   registry[cmd] = [args, cmd] {
     api::DatabaseSearchOptions options;
-    options.database = args->db;
+    options.database = args->dbs.front();
+    options.more_databases = more_databases(args->dbs);
     options.descriptor = parse_descriptor(args->descriptor);
     options.search.k = args->k;
     options.search.prune = !args->exhaustive;

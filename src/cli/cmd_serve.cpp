@@ -1,4 +1,4 @@
-// topomatch serve --db FILE [--host 127.0.0.1] [--port 8080] [--cla FILE] [--web DIR]
+// topomatch serve --db FILE... [--host 127.0.0.1] [--port 8080] [--cla FILE] [--web DIR]
 
 #include <fmt/format.h>
 
@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "service/service.h"
 
 namespace topomatch::cli {
@@ -13,8 +14,9 @@ namespace topomatch::cli {
 void add_serve_command(CLI::App& app, Registry& registry) {
   auto options = std::make_shared<service::ServiceOptions>();
   auto reload_ms = std::make_shared<long>(options->reload_interval.count());
+  auto dbs = std::make_shared<std::vector<std::string>>(1, options->database.string());
   CLI::App* cmd = app.add_subcommand("serve", "Answer searches over HTTP, with a web page (docs/service.md)");
-  cmd->add_option("--db", options->database, "Database file")->capture_default_str();
+  add_databases_flag(*cmd, *dbs);
   cmd->add_option("--host", options->host, "Address to listen on (loopback unless told otherwise)")
       ->capture_default_str();
   cmd->add_option("--port", options->port, "Port (0: any free port)")
@@ -35,13 +37,15 @@ void add_serve_command(CLI::App& app, Registry& registry) {
   cmd->add_option("--reload-ms", *reload_ms, "How often to check the database for new models, ms (0: never)")
       ->check(CLI::Range(0L, 3'600'000L))
       ->capture_default_str();
-  registry[cmd] = [options, reload_ms] {
+  registry[cmd] = [options, reload_ms, dbs] {
     options->reload_interval = std::chrono::milliseconds(*reload_ms);
+    options->database = dbs->front();
+    options->more_databases = more_databases(*dbs);
     options->log = true;
     service::Service server(*options);
     std::fprintf(stderr, "%s",
                  fmt::format("topomatch serve: {} models of {} at http://{}:{}/\n", server.snapshot()->entries.size(),
-                             options->database.string(), options->host, server.port())
+                             server.snapshot()->label(), options->host, server.port())
                      .c_str());
     server.run();
   };

@@ -94,6 +94,16 @@ void add_descriptor_flag(CLI::App& cmd, std::string& descriptor, const std::stri
   cmd.add_option("--descriptor", descriptor, help)->check(CLI::IsMember({"mrg", "d2"}))->capture_default_str();
 }
 
+void add_databases_flag(CLI::App& cmd, std::vector<std::string>& databases) {
+  cmd.add_option("--db", databases, "Database file; repeat to read shards as one database (docs/database.md)")
+      ->allow_extra_args(false)
+      ->capture_default_str();
+}
+
+std::vector<std::filesystem::path> more_databases(const std::vector<std::string>& databases) {
+  return {databases.begin() + 1, databases.end()};
+}
+
 Progress::Progress(std::string label, std::size_t total)
     : label_(std::move(label)),
       total_(total),

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,6 +35,12 @@ void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
 
 /// Adds --descriptor mrg|d2 (default: the value held in `descriptor`).
 void add_descriptor_flag(CLI::App& cmd, std::string& descriptor, const std::string& help);
+
+/// Adds --db FILE, repeatable: `databases` (which holds the default) gets
+/// every file given, one per --db; several are shards read as one
+/// (db/shards.h). The first is the database, the others more_databases().
+void add_databases_flag(CLI::App& cmd, std::vector<std::string>& databases);
+std::vector<std::filesystem::path> more_databases(const std::vector<std::string>& databases);
 
 /// Progress is shown on stderr when it is a terminal, or always after
 /// force_progress() (the global --progress flag). Never on stdout.

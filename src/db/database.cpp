@@ -10,11 +10,13 @@
 #include <tbb/parallel_for.h>
 #include <type_traits>
 
+#include <chrono>
 #include <cstring>
 
 #include "common/error.h"
 #include "common/version.h"
 #include "reeb/mrg_io.h"
+#include "reeb/params.h"
 
 namespace topomatch {
 
@@ -47,7 +49,8 @@ CREATE TABLE models(
   rnodes INTEGER NOT NULL,
   mrg BLOB,
   d2 BLOB,
-  build_ms REAL NOT NULL
+  build_ms REAL NOT NULL,
+  indexed_at INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX models_by_name ON models(name);
 )sql";
@@ -71,6 +74,11 @@ CREATE INDEX IF NOT EXISTS models_search ON models(status, path, mrg IS NULL, d2
 )sql";
 
 constexpr std::int32_t k_first_schema_version = 1;  // no search index: still read, upgraded by open_for_writing
+
+// models.indexed_at came within schema version 2, with a default: files
+// without it are read (their rows count as written at time 0), and
+// open_for_writing adds it. Older writers that name their columns leave it 0.
+const char* k_add_indexed_at = "ALTER TABLE models ADD COLUMN indexed_at INTEGER NOT NULL DEFAULT 0";
 
 const char* k_columns =
     "path, name, hash, size, status, error, vertices, triangles, vertices_resampled, dropped_triangles, "
@@ -207,6 +215,7 @@ struct Checked {
   bool empty = false;  // an SQLite file with no schema at all (e.g. 0 bytes)
   DatabaseParams params;
   std::int32_t version = database_schema_version;
+  bool has_indexed_at = true;
 };
 
 // Integrity of the b-trees: the whole file, or (OpenCheck::search_index, schema
@@ -260,6 +269,10 @@ Checked check_existing(const Connection& c, OpenCheck scope = OpenCheck::whole_f
   // The columns this version reads must all be there.
   Statement probe(c, fmt::format("SELECT {} FROM models LIMIT 0", k_columns), "reading the models table");
   probe.step();
+  Statement column(c, "SELECT count(*) FROM pragma_table_info('models') WHERE name = 'indexed_at'",
+                   "reading the models table");
+  column.step();
+  out.has_indexed_at = column.integer(0) != 0;
   if (out.version >= 2) {
     Statement sums(c, "SELECT path, name, sums FROM search_sums LIMIT 0", "reading the search index");
     sums.step();
@@ -287,9 +300,20 @@ void write_meta(const Connection& c, const DatabaseParams& params) {
 
 std::string describe(const DatabaseParams& params) { return to_json(params).dump(); }
 
+std::string first_params_difference(const DatabaseParams& a, const DatabaseParams& b) {
+  if (std::string mrg = first_param_difference(a.mrg, b.mrg); !mrg.empty()) return mrg;
+  if (a.d2.pairs != b.d2.pairs) return fmt::format("d2.pairs {} vs {}", a.d2.pairs, b.d2.pairs);
+  if (a.d2.bins != b.d2.bins) return fmt::format("d2.bins {} vs {}", a.d2.bins, b.d2.bins);
+  if (a.d2.max_ratio != b.d2.max_ratio) return fmt::format("d2.max_ratio {} vs {}", a.d2.max_ratio, b.d2.max_ratio);
+  if (a.d2.seed != b.d2.seed) return fmt::format("d2.seed {} vs {}", a.d2.seed, b.d2.seed);
+  return "";
+}
+
 struct Database::Impl {
   std::unique_ptr<Connection> connection;
   bool has_index = true;  // schema version >= 2
+  bool has_indexed_at = true;
+  std::int32_t version = database_schema_version;
 };
 
 Database::Database(std::filesystem::path path, std::unique_ptr<Impl> impl, DatabaseParams params)
@@ -308,14 +332,19 @@ Database Database::open(const std::filesystem::path& path, OpenCheck check) {
   if (checked.empty)
     throw DatabaseError(fmt::format("{}: empty database (build one with `topomatch index`)", path.string()));
   impl->has_index = checked.version >= 2;
+  impl->has_indexed_at = checked.has_indexed_at;
+  impl->version = checked.version;
   return Database(path, std::move(impl), checked.params);
 }
+
+std::int32_t Database::schema_version() const { return impl_->version; }
 
 Database Database::open_for_writing(const std::filesystem::path& path, const DatabaseParams& params, bool rebuild) {
   std::error_code ec;
   bool fresh = !std::filesystem::exists(path, ec);
   std::optional<DatabaseParams> stored;
   std::int32_t version = database_schema_version;
+  bool has_indexed_at = true;
   if (!fresh) {
     if (!std::filesystem::is_regular_file(path, ec))
       throw DatabaseError(fmt::format("{}: not a regular file", path.string()));
@@ -324,6 +353,7 @@ Database Database::open_for_writing(const std::filesystem::path& path, const Dat
     fresh = checked.empty;
     if (!fresh) stored = checked.params;
     version = checked.version;
+    has_indexed_at = checked.has_indexed_at || fresh;
     if (stored && *stored != params && !rebuild)
       throw DatabaseError(fmt::format(
           "{}: built with other parameters (stored {}{}, requested {}); use the same options or --rebuild to "
@@ -360,6 +390,7 @@ Database Database::open_for_writing(const std::filesystem::path& path, const Dat
       write_meta(c, *stored);
       c.exec("COMMIT", "upgrading the schema");
     }
+    if (!has_indexed_at) c.exec(k_add_indexed_at, "adding the column indexed_at");
     if (*stored != params) {
       c.exec("BEGIN IMMEDIATE", "rebuilding");
       c.exec("DELETE FROM models", "rebuilding");
@@ -374,18 +405,19 @@ Database Database::open_for_writing(const std::filesystem::path& path, const Dat
 
 std::map<std::string, StoredFile> Database::stored_files(bool verify_blobs) const {
   std::map<std::string, StoredFile> out;
-  Statement s(*impl_->connection,
-              fmt::format("SELECT m.path, m.hash, m.status, m.mrg IS NOT NULL, m.d2 IS NOT NULL, {}{} FROM models m",
-                          impl_->has_index ? "m.path IN (SELECT path FROM search_sums)" : "0",
-                          verify_blobs ? ", m.mrg, m.d2" : ""),
-              "reading the models table");
+  Statement s(
+      *impl_->connection,
+      fmt::format("SELECT m.path, m.hash, m.status, m.mrg IS NOT NULL, m.d2 IS NOT NULL, {}, {}{} FROM models m",
+                  impl_->has_index ? "m.path IN (SELECT path FROM search_sums)" : "0",
+                  impl_->has_indexed_at ? "m.indexed_at" : "0", verify_blobs ? ", m.mrg, m.d2" : ""),
+      "reading the models table");
   while (s.step()) {
-    StoredFile& f =
-        out[s.text(0)] = {s.text(1), s.text(2) == "ok", s.integer(3) != 0, s.integer(4) != 0, s.integer(5) != 0, false};
+    StoredFile& f = out[s.text(0)] = {
+        s.text(1), s.text(2) == "ok", s.integer(3) != 0, s.integer(4) != 0, s.integer(5) != 0, false, s.integer(6)};
     if (!verify_blobs || !f.ok) continue;
     try {
-      if (f.has_mrg && !(decode_mrg(s.blob<std::byte>(6)).params == params_.mrg)) f.damaged = true;
-      if (f.has_d2) decode_d2(s.blob<std::uint8_t>(7), "D2");
+      if (f.has_mrg && !(decode_mrg(s.blob<std::byte>(7)).params == params_.mrg)) f.damaged = true;
+      if (f.has_d2) decode_d2(s.blob<std::uint8_t>(8), "D2");
     } catch (const InputError&) {
       f.damaged = true;
     }
@@ -432,6 +464,7 @@ void insert(Statement& s, const ModelRecord& r) {
   s.bind_blob(17, r.mrg.data(), r.mrg.size());
   s.bind_blob(18, r.d2.data(), r.d2.size());
   s.bind(19, r.build_ms);
+  s.bind(20, r.indexed_at);
   s.step();
 }
 
@@ -458,16 +491,24 @@ void insert_index(Statement& sums, Statement& mrg, Statement& drop_sums, Stateme
 
 std::string insert_sql() {
   return fmt::format(
-      "INSERT OR REPLACE INTO models({}) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", k_columns);
+      "INSERT OR REPLACE INTO models({}, indexed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+      "?)",
+      k_columns);
+}
+
+std::int64_t now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace
 
 void Database::put(const ModelRecord& record) { put_all({record}); }
 
-void Database::put_all(const std::vector<ModelRecord>& records) {
+void Database::put_all(const std::vector<ModelRecord>& records, bool keep_times) {
   const Connection& c = *impl_->connection;
   c.exec("BEGIN IMMEDIATE", "writing a model");
+  const std::int64_t now = now_us();
   try {
     Statement s(c, insert_sql(), "writing a model");
     Statement sums(c, "INSERT OR REPLACE INTO search_sums(path, name, sums) VALUES (?, ?, ?)", "writing the index");
@@ -475,7 +516,13 @@ void Database::put_all(const std::vector<ModelRecord>& records) {
     Statement drop_sums(c, "DELETE FROM search_sums WHERE path = ?", "writing the index");
     Statement drop_mrg(c, "DELETE FROM search_mrg WHERE path = ?", "writing the index");
     for (const ModelRecord& r : records) {
-      insert(s, r);
+      if (keep_times) {
+        insert(s, r);
+      } else {
+        ModelRecord stamped = r;
+        stamped.indexed_at = now;
+        insert(s, stamped);
+      }
       insert_index(sums, mrg, drop_sums, drop_mrg, r);
     }
   } catch (...) {
@@ -538,43 +585,69 @@ void Database::rename(const std::string& path, const std::string& name) {
   c.exec("COMMIT", "committing the new name");
 }
 
+namespace {
+
+// The row at `s`, a SELECT of k_columns then indexed_at.
+ModelRecord row_of(const Statement& s, bool with_blobs) {
+  ModelRecord r;
+  r.path = s.text(0);
+  r.name = s.text(1);
+  r.hash = s.text(2);
+  r.size = std::uint64_t(s.integer(3));
+  r.ok = s.text(4) == "ok";
+  r.error = s.text(5);
+  int column = 6;  // the MeshStats columns, in field order
+  for_each_field(r.stats, [&](const char*, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) v = s.real(column++);
+    else v = std::uint64_t(s.integer(column++));
+  });
+  r.rnodes = std::uint64_t(s.integer(15));
+  if (with_blobs) {
+    r.mrg = s.blob<std::byte>(16);
+    r.d2 = s.blob<std::uint8_t>(17);
+  }
+  r.build_ms = s.real(18);
+  r.indexed_at = s.integer(19);
+  return r;
+}
+
+}  // namespace
+
+std::string Database::select_rows_sql() const {
+  return fmt::format("SELECT {}, {} FROM models", k_columns, impl_->has_indexed_at ? "indexed_at" : "0");
+}
+
+void Database::add_index_rows(std::vector<ModelRecord>& rows) const {
+  if (!impl_->has_index) return;
+  Statement sums(*impl_->connection, "SELECT sums FROM search_sums WHERE path = ?", "reading the search index");
+  Statement mrg(*impl_->connection, "SELECT packed FROM search_mrg WHERE path = ?", "reading the search index");
+  for (ModelRecord& r : rows) {
+    sums.reset();
+    sums.bind(1, r.path);
+    if (sums.step()) r.search_sums = sums.blob<std::byte>(0);
+    mrg.reset();
+    mrg.bind(1, r.path);
+    if (mrg.step()) r.search_mrg = mrg.blob<std::byte>(0);
+  }
+}
+
 std::vector<ModelRecord> Database::records(bool with_blobs) const {
   std::vector<ModelRecord> out;
-  Statement s(*impl_->connection, fmt::format("SELECT {} FROM models ORDER BY path", k_columns),
-              "reading the models table");
-  while (s.step()) {
-    ModelRecord r;
-    r.path = s.text(0);
-    r.name = s.text(1);
-    r.hash = s.text(2);
-    r.size = std::uint64_t(s.integer(3));
-    r.ok = s.text(4) == "ok";
-    r.error = s.text(5);
-    int column = 6;  // the MeshStats columns, in field order
-    for_each_field(r.stats, [&](const char*, auto& v) {
-      if constexpr (std::is_same_v<std::decay_t<decltype(v)>, double>) v = s.real(column++);
-      else v = std::uint64_t(s.integer(column++));
-    });
-    r.rnodes = std::uint64_t(s.integer(15));
-    if (with_blobs) {
-      r.mrg = s.blob<std::byte>(16);
-      r.d2 = s.blob<std::uint8_t>(17);
-    }
-    r.build_ms = s.real(18);
-    out.push_back(std::move(r));
+  Statement s(*impl_->connection, select_rows_sql() + " ORDER BY path", "reading the models table");
+  while (s.step()) out.push_back(row_of(s, with_blobs));
+  if (with_blobs) add_index_rows(out);
+  return out;
+}
+
+std::vector<ModelRecord> Database::records_of(const std::vector<std::string>& paths) const {
+  std::vector<ModelRecord> out;
+  Statement s(*impl_->connection, select_rows_sql() + " WHERE path = ?", "reading the models table");
+  for (const std::string& path : paths) {
+    s.reset();
+    s.bind(1, path);
+    if (s.step()) out.push_back(row_of(s, true));
   }
-  if (with_blobs && impl_->has_index) {
-    Statement sums(*impl_->connection, "SELECT sums FROM search_sums WHERE path = ?", "reading the search index");
-    Statement mrg(*impl_->connection, "SELECT packed FROM search_mrg WHERE path = ?", "reading the search index");
-    for (ModelRecord& r : out) {
-      sums.reset();
-      sums.bind(1, r.path);
-      if (sums.step()) r.search_sums = sums.blob<std::byte>(0);
-      mrg.reset();
-      mrg.bind(1, r.path);
-      if (mrg.step()) r.search_mrg = mrg.blob<std::byte>(0);
-    }
-  }
+  add_index_rows(out);
   return out;
 }
 

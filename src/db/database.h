@@ -39,6 +39,11 @@ struct DatabaseParams {
 /// Human-readable form of the parameters, for messages and `--json`.
 std::string describe(const DatabaseParams& params);
 
+/// "<key> <a> vs <b>" for the first parameter in which `a` and `b` differ
+/// (MRG parameters by their JSON key, then "d2.pairs", "d2.bins",
+/// "d2.max_ratio", "d2.seed"), "" if they are equal.
+std::string first_params_difference(const DatabaseParams& a, const DatabaseParams& b);
+
 /// One row of the models table.
 struct ModelRecord {
   std::string path;  ///< absolute, normalised; unique
@@ -52,6 +57,10 @@ struct ModelRecord {
   std::vector<std::byte> mrg;    ///< encode_mrg(mrg, false), empty if not built
   std::vector<std::uint8_t> d2;  ///< encode_d2, empty if not built
   double build_ms = 0;           ///< wall time of the build (not compared by equality)
+  /// When the row was committed: microseconds since the Unix epoch (UTC) by
+  /// the writer's clock; 0 for rows written before the column existed.
+  /// Database::put sets it; merge_databases keeps the newest row per path by it.
+  std::int64_t indexed_at = 0;
   /// The search index of the MRG (db/index.h's add_search_index, tables
   /// search_sums and search_mrg): CompactRangeSums::bytes and
   /// PackedMrg::bytes, each with a CRC32 trailer; empty without an MRG.
@@ -70,6 +79,7 @@ struct StoredFile {
   /// A stored blob fails its checksum or its checks (filled only by
   /// stored_files(true)); the row must be rebuilt.
   bool damaged = false;
+  std::int64_t indexed_at = 0;  ///< ModelRecord::indexed_at of the row
 };
 
 /// How much of an existing file Database::open checks with SQLite's
@@ -106,17 +116,25 @@ public:
 
   const std::filesystem::path& path() const { return path_; }
   const DatabaseParams& params() const { return params_; }
+  /// The schema version of the file as opened (1 or database_schema_version).
+  std::int32_t schema_version() const;
 
   /// path -> state of every stored row. With `verify_blobs`, every stored
   /// blob of an ok row is decoded (checksums, counts, the database's MRG
   /// parameters) and StoredFile::damaged set where that fails.
   std::map<std::string, StoredFile> stored_files(bool verify_blobs = false) const;
-  /// Inserts or replaces the row of record.path, in its own transaction.
+  /// Inserts or replaces the row of record.path, in its own transaction,
+  /// stamped with the current time (ModelRecord::indexed_at).
   void put(const ModelRecord& record);
-  /// Inserts or replaces many rows in one transaction (bulk loading, bench).
-  void put_all(const std::vector<ModelRecord>& records);
+  /// Inserts or replaces many rows in one transaction (bulk loading, bench,
+  /// merging), all stamped with the current time unless `keep_times`: then
+  /// each keeps its record's indexed_at (rows copied from another database).
+  void put_all(const std::vector<ModelRecord>& records, bool keep_times = false);
   /// Every row ordered by path; blobs included if `with_blobs`.
   std::vector<ModelRecord> records(bool with_blobs = true) const;
+  /// The rows of `paths` with their blobs and search index rows, in the
+  /// order given; a path without a row is left out.
+  std::vector<ModelRecord> records_of(const std::vector<std::string>& paths) const;
   std::size_t count() const;
   /// Deletes the rows of `paths` in one transaction (all or none; other rows
   /// are untouched); returns how many of them existed. Opened for writing.
@@ -163,6 +181,8 @@ public:
 
 private:
   Database(std::filesystem::path path, std::unique_ptr<Impl> impl, DatabaseParams params);
+  std::string select_rows_sql() const;
+  void add_index_rows(std::vector<ModelRecord>& rows) const;
   std::filesystem::path path_;
   std::unique_ptr<Impl> impl_;
   DatabaseParams params_;

@@ -47,10 +47,35 @@ py::dict index(const py::object& db, const py::object& paths, const std::string&
   return summary_dict(s);
 }
 
+// A path, or a list of paths of shards read as one (db/shards.h).
+void set_databases(api::DatabaseSearchOptions& o, const py::object& db) {
+  if (is_path(db)) {
+    o.database = path_of(db);
+    return;
+  }
+  std::vector<fs::path> files;
+  for (py::handle p : db) files.emplace_back(path_of(p));
+  if (files.empty()) throw py::value_error("db: no database given");
+  o.database = files.front();
+  o.more_databases.assign(files.begin() + 1, files.end());
+}
+
+py::object merge(const py::object& db, const py::object& shards) {
+  const fs::path database = path_of(db);
+  std::vector<fs::path> files;
+  for (py::handle p : shards) files.emplace_back(path_of(p));
+  MergeSummary s;
+  {
+    py::gil_scoped_release release;
+    s = api::merge_shards(database, files);
+  }
+  return from_json(api::merge_json(s));
+}
+
 py::object search(const py::object& db, const py::object& query, std::size_t k, const std::string& descriptor,
                   bool exhaustive, const py::object& options, const py::kwargs& kwargs) {
   api::DatabaseSearchOptions o;
-  o.database = path_of(db);
+  set_databases(o, db);
   o.descriptor = parse_descriptor(descriptor);
   o.search.k = k;
   o.search.prune = !exhaustive;
@@ -118,9 +143,14 @@ void register_database(py::module_& m) {
   m.def("search", &search, py::arg("db"), py::arg("query"), py::arg("k") = 10, py::arg("descriptor") = "mrg",
         py::arg("exhaustive") = false, py::arg("options") = py::none(),
         (std::string("Top-k of a query (a mesh or MRG path, a model name of the database, an Mrg built with the "
-                     "database's parameters, or (V, F)), as search --json.") +
+                     "database's parameters, or (V, F)), as search --json; `db` is a path or a list of shard paths "
+                     "searched as one.") +
          settings)
             .c_str());
+  m.def("merge", &merge, py::arg("db"), py::arg("shards"),
+        "Merges the shard databases `shards` into `db` (as `topomatch db merge`: the newest row per path; refused, "
+        "writing nothing, if a shard has another schema version or other parameters). Returns the summary dict of "
+        "`db merge --json`.");
   m.def("matrix", &matrix, py::arg("db"), py::arg("descriptor") = "mrg", py::arg("options") = py::none(),
         (std::string("The all-pairs similarity Matrix of a database (as `topomatch matrix`).") + settings).c_str());
   m.def(

@@ -233,9 +233,9 @@ void Service::Impl::watch() {
 
 void Service::Impl::reload_if_changed() {
   const std::shared_ptr<const api::ResidentDatabase> old = current();
-  if (api::database_version(options.database) == old->version) return;
+  if (!old->changed()) return;
   try {
-    std::shared_ptr<const api::ResidentDatabase> fresh = api::open_resident_database(options.database);
+    std::shared_ptr<const api::ResidentDatabase> fresh = api::open_resident_database(old->paths);
     {
       std::lock_guard lock(snapshot_mutex);
       snapshot = std::move(fresh);
@@ -444,7 +444,9 @@ Service::Service(ServiceOptions options) : impl_(std::make_unique<Impl>(std::mov
       o.thumbnail_size > 1024)
     throw InputError("serve: workers >= 1, http threads >= 2, port in [0, 65535], thumbnails in [16, 1024] pixels");
   std::signal(SIGPIPE, SIG_IGN);  // a client that disconnects must not end the process
-  s.snapshot = api::open_resident_database(o.database);
+  std::vector<std::filesystem::path> files{o.database};
+  files.insert(files.end(), o.more_databases.begin(), o.more_databases.end());
+  s.snapshot = api::open_resident_database(files);
   s.class_of = read_classes(o.classes, s.class_names);
   s.web = read_web_files(o.web_root);
   s.install_routes();

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "api/api.h"
 #include "service/request.h"
@@ -26,6 +27,9 @@ std::filesystem::path default_web_root();
 
 struct ServiceOptions {
   std::filesystem::path database = default_database_name;
+  /// More databases served together with `database` as one (shards of a
+  /// collection: same parameters, no path in two; db/shards.h).
+  std::vector<std::filesystem::path> more_databases;
   std::string host = "127.0.0.1";  ///< loopback unless told otherwise
   int port = 8080;                 ///< 0: any free port (Service::port() tells which)
   std::filesystem::path classes;   ///< optional PSB .cla: classes of the models, the page's class filter
