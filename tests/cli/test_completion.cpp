@@ -52,7 +52,7 @@ TEST(Completion, EveryOptionOfEveryCommandIsCompleted) {
   CliResult script = run("completion bash", dir);
   ASSERT_EQ(script.code, 0) << script.err;
   const std::vector<std::string> paths = command_paths(dir);
-  ASSERT_GE(paths.size(), 19u);  // 10 commands, render's 6 kinds, db's 3
+  ASSERT_GE(paths.size(), 20u);  // 10 commands, render's 6 kinds, db's 4
   std::vector<std::string> all = paths;
   all.insert(all.begin(), "");
   for (const std::string& path : all) {
