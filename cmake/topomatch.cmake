@@ -1,7 +1,7 @@
 # Shared build settings and the helpers that define one library target per layer.
 
 add_library(topomatch_warnings INTERFACE)
-target_compile_options(topomatch_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+target_compile_options(topomatch_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # g++ 12 reports -Wrestrict falsely inside std::string concatenation at -O3 (GCC bug 105329).
   target_compile_options(topomatch_warnings INTERFACE -Wno-restrict)
