@@ -15,6 +15,7 @@
 #include "common/timer.h"
 #include "db/entries.h"
 #include "db/hash.h"
+#include "descriptors/d2.h"
 #include "mesh/io.h"
 #include "reeb/mrg_io.h"
 
@@ -106,19 +107,99 @@ ModelRecord build_record(const std::filesystem::path& file, const IndexOptions& 
   return r;
 }
 
-IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>& files, const IndexOptions& options,
-                         const std::function<void(std::size_t, std::size_t)>& progress) {
+std::vector<IndexTask> plan_index(const Database& db, const std::vector<std::filesystem::path>& files,
+                                  const IndexOptions& options) {
   if (db.params() != database_params(options))
     throw DatabaseError(fmt::format("{}: opened with other parameters than the index options", db.path().string()));
   const auto stored = db.stored_files(/*verify_blobs=*/true);
+  std::vector<IndexTask> tasks(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    tasks[i].file = files[i];
+    auto it = stored.find(files[i].string());
+    if (it == stored.end() || !it->second.ok) continue;
+    const StoredFile& f = it->second;
+    if ((options.build_mrg && !(f.has_mrg && f.indexed)) || (options.build_d2 && !f.has_d2)) continue;
+    tasks[i].stored_hash = f.hash;
+    tasks[i].damaged = f.damaged;
+  }
+  return tasks;
+}
+
+IndexOutcome run_index_task(const IndexTask& task, const IndexOptions& options) {
+  IndexOutcome out;
+  if (!task.stored_hash.empty()) {
+    bool same = false;
+    try {
+      same = sha256_file(task.file) == task.stored_hash;
+    } catch (const Error&) {
+      same = false;  // unreadable now: rebuild to record the error
+    }
+    out.skipped = same && !task.damaged;
+    out.repaired = same && task.damaged;
+  }
+  if (out.skipped) {
+    out.record.path = task.file.string();
+    out.record.name = model_name(task.file);
+  } else {
+    out.record = build_record(task.file, options);
+  }
+  return out;
+}
+
+void commit_outcome(Database& db, const IndexOutcome& outcome, IndexSummary& summary) {
+  if (outcome.skipped) {
+    ++summary.skipped;
+    return;
+  }
+  db.put(outcome.record);
+  if (outcome.record.ok) {
+    ++summary.indexed;
+    summary.repaired += outcome.repaired;
+  } else {
+    ++summary.failed;
+    summary.failures.push_back({outcome.record.path, outcome.record.error});
+  }
+}
+
+ModelRecord failed_record(const std::filesystem::path& file, const std::string& error) {
+  ModelRecord r;
+  r.path = file.string();
+  r.name = model_name(file);
+  r.hash = "unreadable";  // never hashed: a failed row is built again by every run
+  r.error = error;
+  return r;
+}
+
+void check_record(const ModelRecord& record, const DatabaseParams& params, const IndexOptions& options) {
+  const std::string& what = record.path;
+  if (!record.ok) {
+    if (!record.mrg.empty() || !record.d2.empty() || !record.search_sums.empty() || !record.search_mrg.empty())
+      throw InputError(fmt::format("{}: a failed record holds descriptors", what));
+    return;
+  }
+  if (options.build_mrg == record.mrg.empty() || options.build_d2 == record.d2.empty() ||
+      options.build_mrg == record.search_sums.empty())
+    throw InputError(fmt::format("{}: the record does not hold the descriptors requested", what));
+  if (!record.mrg.empty() && !(decode_mrg(record.mrg, what).params == params.mrg))
+    throw InputError(fmt::format("{}: the record's MRG was built with other parameters than the database's", what));
+  if (!record.d2.empty()) (void)decode_d2(record.d2, what);
+  if (!record.search_sums.empty()) {
+    ModelRecord index;
+    index.search_sums = record.search_sums;
+    index.search_mrg = record.search_mrg;
+    (void)entry_of_row(std::move(index), params, what);
+  }
+}
+
+IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>& files, const IndexOptions& options,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
+  const std::vector<IndexTask> tasks = plan_index(db, files, options);
   IndexSummary summary;
   summary.total = files.size();
 
   struct Result {
     std::size_t index = 0;
-    bool skipped = false;
-    bool repaired = false;
-    ModelRecord record;
+    IndexOutcome outcome;
   };
   tbb::concurrent_queue<Result> queue;
   std::atomic<bool> producer_done{false};
@@ -127,25 +208,10 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
 
   std::thread producer([&] {
     try {
-      tbb::parallel_for(std::size_t(0), files.size(), [&](std::size_t i) {
+      tbb::parallel_for(std::size_t(0), tasks.size(), [&](std::size_t i) {
         Result res;
         res.index = i;
-        if (!cancel.load()) {
-          auto it = stored.find(files[i].string());
-          if (it != stored.end() && it->second.ok &&
-              (!options.build_mrg || (it->second.has_mrg && it->second.indexed)) &&
-              (!options.build_d2 || it->second.has_d2)) {
-            bool same = false;
-            try {
-              same = sha256_file(files[i]) == it->second.hash;
-            } catch (const Error&) {
-              same = false;  // unreadable now: rebuild to record the error
-            }
-            res.skipped = same && !it->second.damaged;
-            res.repaired = same && it->second.damaged;
-          }
-          if (!res.skipped) res.record = build_record(files[i], options);
-        }
+        if (!cancel.load()) res.outcome = run_index_task(tasks[i], options);
         queue.push(std::move(res));
       });
     } catch (...) {
@@ -154,8 +220,7 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
     producer_done = true;
   });
 
-  std::vector<IndexFailure> failures(files.size());
-  std::vector<bool> failed(files.size(), false);
+  std::vector<std::size_t> failed_at;  // file index of each failure, in commit order
   std::size_t done = 0;
   try {
     while (done < files.size()) {
@@ -167,19 +232,9 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
         continue;
       }
       ++done;
-      if (res.skipped) {
-        ++summary.skipped;
-      } else {
-        db.put(res.record);
-        if (res.record.ok) {
-          ++summary.indexed;
-          summary.repaired += res.repaired;
-        } else {
-          ++summary.failed;
-          failed[res.index] = true;
-          failures[res.index] = {res.record.path, res.record.error};
-        }
-      }
+      const std::size_t before = summary.failures.size();
+      commit_outcome(db, res.outcome, summary);
+      if (summary.failures.size() > before) failed_at.push_back(res.index);
       if (progress) progress(done, files.size());
     }
   } catch (...) {
@@ -189,8 +244,13 @@ IndexSummary index_files(Database& db, const std::vector<std::filesystem::path>&
   }
   producer.join();
   if (producer_error) std::rethrow_exception(producer_error);
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (failed[i]) summary.failures.push_back(std::move(failures[i]));
+  // Failures in file order, whatever order the builds finished in.
+  std::vector<std::size_t> order(failed_at.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return failed_at[a] < failed_at[b]; });
+  std::vector<IndexFailure> sorted;
+  for (std::size_t i : order) sorted.push_back(std::move(summary.failures[i]));
+  summary.failures = std::move(sorted);
   return summary;
 }
 
