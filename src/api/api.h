@@ -154,6 +154,40 @@ SimilarityMatrix compare_all(std::span<const Mrg> mrgs, const std::vector<std::s
 IndexSummary index_database(const std::filesystem::path& database, const std::vector<std::filesystem::path>& inputs,
                             const IndexOptions& options = {}, bool rebuild = false, const ProgressFn& progress = {});
 
+/// index_database in steps, for a driver that builds models elsewhere (the
+/// Python module's topomatch.distributed, docs/scale.md): the driver opens
+/// the database, plans the files' tasks, ships each task to a worker that
+/// calls build_index_result, and commits each result as it arrives. The
+/// skip and repair rules, the checks and the counts are index_files'.
+/// Not thread-safe: one writer.
+class IndexSession {
+public:
+  /// Opens (or creates) the database for writing, as index_database does.
+  IndexSession(const std::filesystem::path& database, const IndexOptions& options, bool rebuild);
+  /// The tasks of the mesh files among `inputs` (collect_model_files), in
+  /// path order; summary().total becomes their count.
+  std::vector<IndexTask> plan(const std::vector<std::filesystem::path>& inputs);
+  /// Decodes a result of build_index_result, checks it (check_record) and
+  /// commits it. Returns the outcome (blobs included). Throws InputError if
+  /// the bytes are damaged or were built with other options (nothing is
+  /// written), DatabaseError if writing fails.
+  IndexOutcome commit(std::span<const std::byte> result);
+  /// Records `file` as failed with `error` (its build never returned).
+  void commit_failure(const std::filesystem::path& file, const std::string& error);
+  /// The counts so far; failures in path order.
+  IndexSummary summary() const;
+  const std::filesystem::path& path() const { return db_.path(); }
+
+private:
+  Database db_;
+  IndexOptions options_;
+  IndexSummary summary_;
+};
+
+/// A worker's half of IndexSession: run_index_task (db/index.h), encoded
+/// (db/outcome_io.h's encode_index_outcome). Never throws for a bad file.
+std::vector<std::byte> build_index_result(const IndexTask& task, const IndexOptions& options);
+
 // ---------------------------------------------------------------- managing a database
 
 /// Every row of the database (without blobs), ordered by path.

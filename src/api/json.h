@@ -38,6 +38,12 @@ std::vector<std::string> setting_names();
 /// (listing the known ones), a wrong type or a value out of range.
 Configuration configuration_from_json(const nlohmann::json& settings, const std::string& what = "options");
 
+/// The inverse of configuration_from_json: the settings (preset, every
+/// pipeline parameter, max_resampled_vertices, every matching option) that
+/// give `configuration` back, e.g. to hand a command line's options to the
+/// Python module.
+nlohmann::json settings_json(const Configuration& configuration);
+
 /// `info --json`: the mesh statistics, "input", "params", "nodes",
 /// "cross_level_edges", "levels" (nodes, edges, components, cycle_rank) and "time_ms".
 nlohmann::json info_json(const std::string& input, const ModelInfo& info);

@@ -106,4 +106,16 @@ Configuration configuration_from_json(const nlohmann::json& settings, const std:
   return c;
 }
 
+nlohmann::json settings_json(const Configuration& configuration) {
+  nlohmann::json out = {{"preset", configuration.preset}};
+  for_each_param(configuration.pipeline, [&](const ParamSpec& spec, const auto& field) {
+    if constexpr (is_text_param<std::decay_t<decltype(field)>>) out[std::string(spec.json)] = param_to_text(field);
+    else out[std::string(spec.json)] = field;
+  });
+  out["max_resampled_vertices"] = configuration.pipeline.max_resampled_vertices;
+  const nlohmann::ordered_json match = match_options_to_json(configuration.match);  // items() refers to it
+  for (const auto& [key, value] : match.items()) out[key] = value;
+  return out;
+}
+
 }  // namespace topomatch::api
