@@ -51,8 +51,12 @@ py::array_t<T> array_of(const std::vector<T>& values, std::vector<py::ssize_t> s
   return out;
 }
 
+/// index()'s result: {total, indexed, skipped, failed, repaired, failures [(path, error)]}.
+py::dict summary_dict(const IndexSummary& s);
+
 void register_mrg(py::module_& m);
 void register_compare(py::module_& m);
 void register_database(py::module_& m);
+void register_distributed(py::module_& m);
 
 }  // namespace topomatch::python

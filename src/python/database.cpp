@@ -13,19 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-py::dict summary_dict(const IndexSummary& s) {
-  py::dict out;
-  out["total"] = s.total;
-  out["indexed"] = s.indexed;
-  out["skipped"] = s.skipped;
-  out["failed"] = s.failed;
-  out["repaired"] = s.repaired;
-  py::list failures;
-  for (const IndexFailure& f : s.failures) failures.append(py::make_tuple(f.path, f.error));
-  out["failures"] = failures;
-  return out;
-}
-
 py::dict index(const py::object& db, const py::object& paths, const std::string& descriptor, bool rebuild,
                const py::object& options, const py::kwargs& kwargs) {
   IndexOptions o;
@@ -108,6 +95,19 @@ struct DatabaseHandle {
 };
 
 }  // namespace
+
+py::dict summary_dict(const IndexSummary& s) {
+  py::dict out;
+  out["total"] = s.total;
+  out["indexed"] = s.indexed;
+  out["skipped"] = s.skipped;
+  out["failed"] = s.failed;
+  out["repaired"] = s.repaired;
+  py::list failures;
+  for (const IndexFailure& f : s.failures) failures.append(py::make_tuple(f.path, f.error));
+  out["failures"] = failures;
+  return out;
+}
 
 void register_database(py::module_& m) {
   const char* settings = " Matching settings (preset, w, matched_adjacency, ...) as a dict `options` or keywords.";

@@ -246,7 +246,7 @@ Mrg model_of(const py::object& model, const PipelineOptions& pipeline) {
 
 }  // namespace topomatch::python
 
-PYBIND11_MODULE(topomatch, m) {
+PYBIND11_MODULE(_core, m) {
   using namespace topomatch;
   using namespace topomatch::python;
   m.doc() =
@@ -265,4 +265,5 @@ PYBIND11_MODULE(topomatch, m) {
   register_model(m);
   register_compare(m);
   register_database(m);
+  register_distributed(m);
 }
