@@ -29,3 +29,18 @@ if(HELP2MAN)
 else()
   message(STATUS "help2man not found: no man page (scripts/install-deps installs it)")
 endif()
+
+# Where `index --dask` finds Python and the package topomatch (cli/python_driver.h).
+if(TOPOMATCH_BUILD_PYTHON)
+  set(topomatch_cli_python ${Python_EXECUTABLE})
+  set(topomatch_cli_python_install ${TOPOMATCH_PYTHON_INSTALL_DIR})
+  set(topomatch_cli_python_build ${PROJECT_BINARY_DIR}/src/python)
+else()
+  set(topomatch_cli_python /usr/bin/python3)
+  set(topomatch_cli_python_install "")
+  set(topomatch_cli_python_build "")
+endif()
+target_compile_definitions(
+  topomatch PRIVATE TOPOMATCH_PYTHON_EXECUTABLE="${topomatch_cli_python}"
+                    TOPOMATCH_PYTHON_INSTALL_DIR="${topomatch_cli_python_install}"
+                    TOPOMATCH_PYTHON_BUILD_DIR="${topomatch_cli_python_build}")
