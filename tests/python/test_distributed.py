@@ -1,6 +1,7 @@
 """topomatch.distributed against a plain local index run, on one local Dask
 cluster of 2 worker processes (127.0.0.1 only), shut down at the end."""
 
+import contextlib
 import os
 import shutil
 import signal
@@ -75,7 +76,27 @@ def test_two_workers_give_the_local_database_and_rerun_skips(cluster, collection
     assert topomatch.index(db, [collection], **FAST)["skipped"] == 16
 
 
-def test_a_killed_worker_loses_nothing_and_commits_nothing_twice(cluster, collection, local_run, tmp_path):
+@contextlib.contextmanager
+def two_workers():
+    """A cluster of its own for a test that kills workers: Dask 2022.12 may shut down a
+    restarted worker that was asked for a result its predecessor held, so such a
+    cluster is not reused."""
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                       dashboard_address=None)
+    client = distributed.Client(cluster)
+    try:
+        yield client
+    finally:
+        client.close()
+        cluster.close()
+
+
+def test_a_killed_worker_loses_nothing_and_commits_nothing_twice(collection, local_run, tmp_path):
+    with two_workers() as cluster:
+        killed_run(cluster, collection, local_run, tmp_path)
+
+
+def killed_run(cluster, collection, local_run, tmp_path):
     db = tmp_path / "killed.db"
     killed = []
 
@@ -100,7 +121,6 @@ def test_a_killed_worker_loses_nothing_and_commits_nothing_twice(cluster, collec
     # Each file committed exactly once: 16 commits of 16 files, none failed or skipped.
     assert (s["total"], s["indexed"], s["skipped"], s["failed"]) == (16, 16, 0, 0)
     assert rows(db) == local_run
-    cluster.wait_for_workers(2, timeout=30)
 
 
 def rows_committed(db):
@@ -121,18 +141,6 @@ def few_files(collection, folder, bad_name):
         shutil.copy(f, folder / f.name)
     shutil.copy(files[0], folder / f"{bad_name}.off")
     return folder
-
-
-def test_a_file_that_kills_its_worker_is_recorded_failed(cluster, collection, tmp_path):
-    folder = few_files(collection, tmp_path / "in", "crash_here")
-    db = tmp_path / "crash.db"
-    s = td.index(cluster, db, [folder], retries=1, **FAST)
-    assert (s["total"], s["indexed"], s["failed"]) == (4, 3, 1)
-    [(path, error)] = s["failures"]
-    assert path.endswith("crash_here.off") and "crash_here.off" in error and "worker" in error
-    status = {name: state for name, state, _ in stored_status(db)}
-    assert status.pop("crash_here") == "failed" and set(status.values()) == {"ok"} and len(status) == 3
-    cluster.wait_for_workers(2, timeout=30)
 
 
 def stored_status(db):
@@ -188,13 +196,29 @@ def test_results_are_checked_before_they_are_committed(collection, tmp_path):
     assert session.commit(good)["status"] == "indexed"
 
 
-def test_the_command_line_runs_the_driver_on_a_local_cluster(cli, collection, tmp_path):
+def test_the_command_line_runs_the_driver_on_a_scheduler(cli, cluster, collection, tmp_path):
     folder = few_files(collection, tmp_path / "in", "extra")
     db = tmp_path / "cli.db"
-    done = cli("index", "--dask", "local:2", folder, "--db", db, "--rnum", "5", "--descriptor", "mrg")
+    address = cluster.scheduler.address
+    done = cli("index", "--dask", address, folder, "--db", db, "--rnum", "5", "--descriptor", "mrg")
     assert "indexed 4, skipped 0, failed 0 of 4 files" in done.stdout
     local = tmp_path / "local.db"
     cli("index", folder, "--db", local, "--rnum", "5", "--descriptor", "mrg")
     assert rows(db) == rows(local)
+    again = cli("index", "--dask", address, folder, "--db", db, "--rnum", "5", "--descriptor", "mrg")
+    assert "indexed 0, skipped 4, failed 0 of 4 files" in again.stdout
     bad = cli("index", "--dask", "local:0", folder, "--db", db, check=False)
     assert bad.returncode == 2 and "local:N" in bad.stderr
+
+
+def test_a_file_that_kills_its_worker_is_recorded_failed(cli, cluster, collection, tmp_path):
+    # Through the command line's local cluster (allowed-failures = --retries): the trigger
+    # (set by the cluster fixture) reaches its workers through the environment.
+    folder = few_files(collection, tmp_path / "in", "crash_here")
+    db = tmp_path / "crash.db"
+    done = cli("index", "--dask", "local:2", "--retries", "1", folder, "--db", db, "--rnum", "5", check=False)
+    assert done.returncode == 1, done.stderr
+    assert "indexed 3, skipped 0, failed 1 of 4 files" in done.stdout
+    assert "topomatch: failed: " in done.stderr and "crash_here.off: its worker process died" in done.stderr
+    status = {name: state for name, state, _ in stored_status(db)}
+    assert status.pop("crash_here") == "failed" and set(status.values()) == {"ok"} and len(status) == 3
