@@ -241,11 +241,16 @@ def _job(descriptor, rebuild, d2, threads, timeout, memory_limit, isolate, optio
 
 
 def _failure_message(path, error, retries):
+    """The error recorded for a file whose task failed every try; raises for a
+    failure that is the cluster's, not the file's (e.g. workers that cannot
+    import topomatch), which stops the run instead of failing every file."""
     from distributed.scheduler import KilledWorker
     if isinstance(error, KilledWorker):
         return f"{path}: its worker process died each time it built it (KilledWorker after the allowed failures)"
-    text = str(error)
-    return f"{text} ({retries + 1} tries)" if isinstance(error, BuildError) else f"{path}: {type(error).__name__}: {text}"
+    if isinstance(error, BuildError):
+        return f"{error} ({retries + 1} tries)"
+    raise topomatch.Error(f"a worker could not run the task of {path} ({type(error).__name__}: {error}); "
+                          "is the same topomatch installed for the workers' Python?") from error
 
 
 def _run(client, items, submit, on_result, on_error, window):
