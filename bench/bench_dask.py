@@ -70,9 +70,11 @@ def commit_rate(files, count, work):
 
 
 def dask_run(files, workers, db):
+    import dask
     import distributed
-    cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address=None)
+    with dask.config.set(td.SCHEDULER_CONFIG):
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           host="127.0.0.1", dashboard_address=None)
     client = distributed.Client(cluster)
     try:
         client.submit(sum, [1]).result()  # workers up

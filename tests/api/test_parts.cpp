@@ -182,6 +182,26 @@ TEST(Settings, OverridePresetValuesByJsonName) {
   EXPECT_EQ(c.pipeline.area_bins, 0u);
 }
 
+TEST(Settings, SettingsJsonGivesTheConfigurationBack) {
+  for (const nlohmann::json& given : {nlohmann::json::object(), nlohmann::json{{"preset", "paper"},
+                                                                               {"rnum", 6},
+                                                                               {"denoise", 0.3},
+                                                                               {"resample", false},
+                                                                               {"scalar_function", "height"},
+                                                                               {"height_axis", "y"},
+                                                                               {"w", 0.3},
+                                                                               {"max_resampled_vertices", 1000},
+                                                                               {"label_rule", "one_step"}}}) {
+    const Configuration c = api::configuration_from_json(given);
+    const nlohmann::json settings = api::settings_json(c);
+    const Configuration back = api::configuration_from_json(settings);
+    EXPECT_EQ(back.preset, c.preset) << settings;
+    EXPECT_EQ(static_cast<const MrgParams&>(back.pipeline), static_cast<const MrgParams&>(c.pipeline)) << settings;
+    EXPECT_EQ(back.pipeline.max_resampled_vertices, c.pipeline.max_resampled_vertices);
+    EXPECT_EQ(match_options_to_json(back.match), match_options_to_json(c.match)) << settings;
+  }
+}
+
 TEST(Settings, RefuseUnknownKeysWrongTypesAndRanges) {
   auto message = [](const nlohmann::json& j) {
     try {

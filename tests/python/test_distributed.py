@@ -6,6 +6,7 @@ import os
 import shutil
 import signal
 import sqlite3
+import subprocess
 import threading
 import time
 
@@ -18,7 +19,9 @@ import dask  # noqa: E402 (after the skip: dask comes with distributed)
 
 import topomatch.distributed as td  # noqa: E402
 
-FAST = {"rnum": 5}  # the options of every run here: a quicker MRG, the default preset otherwise
+# The options of every run here: a quicker MRG and D2, the default preset otherwise.
+FAST = {"rnum": 5, "d2": {"pairs": 1 << 14}}
+FAST_FLAGS = ["--rnum", "5", "--d2-pairs", str(1 << 14)]
 
 
 def rows(db):
@@ -43,7 +46,7 @@ def cluster():
     triggers are set before the workers start, so restarted ones keep them."""
     os.environ[td.CRASH_ON] = "crash_here"
     os.environ[td.HANG_ON] = "hang_here"
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+    with dask.config.set(td.SCHEDULER_CONFIG | {"distributed.scheduler.allowed-failures": 1}):
         cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                                            dashboard_address=None)
         client = distributed.Client(cluster)
@@ -57,14 +60,17 @@ def cluster():
 
 @pytest.fixture(scope="module")
 def local_run(collection, tmp_path_factory):
-    """The collection indexed by a plain local run."""
+    """The collection indexed by a plain local run (the command line's)."""
+    binary = os.environ.get("TOPOMATCH_BIN")
+    if not binary:
+        pytest.skip("TOPOMATCH_BIN is not set (run through ctest)")
     db = tmp_path_factory.mktemp("local") / "local.db"
-    s = topomatch.index(db, [collection], **FAST)
-    assert s["indexed"] == s["total"] == 16 and s["failed"] == 0
+    done = subprocess.run([binary, "index", collection, "--db", db, *FAST_FLAGS], capture_output=True, text=True)
+    assert done.returncode == 0 and "indexed 16, skipped 0, failed 0 of 16" in done.stdout, done.stderr
     return rows(db)
 
 
-def test_two_workers_give_the_local_database_and_rerun_skips(cluster, collection, local_run, tmp_path):
+def test_two_workers_give_the_local_database_and_rerun_skips(cli, cluster, collection, local_run, tmp_path):
     db = tmp_path / "dask.db"
     s = td.index(cluster, db, [collection], **FAST)
     assert (s["total"], s["indexed"], s["skipped"], s["failed"]) == (16, 16, 0, 0)
@@ -73,7 +79,7 @@ def test_two_workers_give_the_local_database_and_rerun_skips(cluster, collection
     assert (again["indexed"], again["skipped"]) == (0, 16)
     assert rows(db) == local_run
     # A local run over the distributed database skips every file too: the same rules.
-    assert topomatch.index(db, [collection], **FAST)["skipped"] == 16
+    assert "skipped 16" in cli("index", collection, "--db", db, *FAST_FLAGS).stdout
 
 
 @contextlib.contextmanager
@@ -81,8 +87,9 @@ def two_workers():
     """A cluster of its own for a test that kills workers: Dask 2022.12 may shut down a
     restarted worker that was asked for a result its predecessor held, so such a
     cluster is not reused."""
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address=None)
+    with dask.config.set(td.SCHEDULER_CONFIG):
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                           dashboard_address=None)
     client = distributed.Client(cluster)
     try:
         yield client
@@ -216,7 +223,7 @@ def test_a_file_that_kills_its_worker_is_recorded_failed(cli, cluster, collectio
     # (set by the cluster fixture) reaches its workers through the environment.
     folder = few_files(collection, tmp_path / "in", "crash_here")
     db = tmp_path / "crash.db"
-    done = cli("index", "--dask", "local:2", "--retries", "1", folder, "--db", db, "--rnum", "5", check=False)
+    done = cli("index", "--dask", "local:2", "--retries", "1", folder, "--db", db, *FAST_FLAGS, check=False)
     assert done.returncode == 1, done.stderr
     assert "indexed 3, skipped 0, failed 1 of 4 files" in done.stdout
     assert "topomatch: failed: " in done.stderr and "crash_here.off: its worker process died" in done.stderr

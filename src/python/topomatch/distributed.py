@@ -45,6 +45,12 @@ CRASH_ON = "TOPOMATCH_TEST_CRASH_ON"
 HANG_ON = "TOPOMATCH_TEST_HANG_ON"
 
 
+# What a scheduler for index runs should be configured with: one task per worker thread,
+# none queued on a worker, so that a worker killed by one file's build takes no other
+# file's task with it (Dask counts a worker's death against every task it holds).
+SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
+
+
 class BuildError(topomatch.Error):
     """A build did not return: its process crashed, hung past the time limit or ran out of memory."""
 
@@ -385,7 +391,7 @@ def _client(address, workers, retries):
             n = 0
         if n < 1:
             raise topomatch.InputError(f"--dask {address}: expected local:N with N >= 1 workers")
-        dask.config.set({"distributed.scheduler.allowed-failures": retries})
+        dask.config.set(SCHEDULER_CONFIG | {"distributed.scheduler.allowed-failures": retries})
         with warnings.catch_warnings():  # "Port 8787 is already in use": another local cluster's; any port will do
             warnings.filterwarnings("ignore", message="Port .* is already in use")
             cluster = LocalCluster(n_workers=n, threads_per_worker=workers, processes=True, host="127.0.0.1",
