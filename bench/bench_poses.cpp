@@ -14,7 +14,8 @@
 // Prints figures; never a pass/fail verdict.
 //
 //   bench_poses [--seed N] [--poses N] [--preset NAME] [--cache DIR] [--list] [MATCH FLAGS]
-//     MATCH FLAGS: --drift-credit --no-matched-adjacency --labels RULE --bin-weight B -w W
+//     MATCH FLAGS: --drift-credit --no-drift-credit --drift-reach R --unpack-removed --no-matched-adjacency --labels
+//     RULE --bin-weight B -w W
 //     --cache DIR: load/save MRGs there (<seed>-<class>-<pose>.tmrg, rest pose "r")
 //     --list: one line per pose (default: only the poses that miss the criterion)
 
@@ -113,8 +114,9 @@ int main(int argc, char** argv) try {
     else if (f == "--cache") cache = next();
     else if (f == "--list") list = true;
     else
-      match_flags.push_back(f),
-          (f == "--labels" || f == "--bin-weight" || f == "-w") ? match_flags.push_back(next()) : void();
+      match_flags.push_back(f), (f == "--labels" || f == "--bin-weight" || f == "-w" || f == "--drift-reach")
+                                    ? match_flags.push_back(next())
+                                    : void();
   }
   Configuration cfg = preset_configuration(preset);
   cfg.pipeline.keep_parts = false;
@@ -125,6 +127,9 @@ int main(int argc, char** argv) try {
     else if (f == "--labels") cfg.match.label_rule = parse_label_rule(match_flags[++i]);
     else if (f == "--bin-weight") cfg.match.bin_weight = std::stod(match_flags[++i]);
     else if (f == "-w") cfg.match.w = std::stod(match_flags[++i]);
+    else if (f == "--drift-reach") cfg.match.drift_reach = std::stod(match_flags[++i]);
+    else if (f == "--no-drift-credit") cfg.match.drift_credit = false;
+    else if (f == "--unpack-removed") cfg.match.unpack_removed = true;
     else throw InputError("unknown flag " + f);
   }
   if (!cache.empty()) fs::create_directories(cache);

@@ -8,7 +8,7 @@
 //     DIR   meshes (*.off, *.off.gz, ...; model name = file name up to the first '.'),
 //           default ../shared/data/watertight-train; CLA default DIR/classes.cla
 //     --matched-adjacency  --labels every_path|in_nlist|one_step|prefer|none
-//     --unpack-removed  --drift-credit  -w W  --no-boundary-sets   (matching)
+//     --unpack-removed  --drift-credit  --drift-reach R  -w W  --no-boundary-sets   (matching)
 //     --rnum R  --area-bins B                       (MRG construction; other caches per setting)
 //   TOPOMATCH_MRG_CACHE=folder   load/save the built MRGs there (<name>.tmrg)
 
@@ -118,12 +118,14 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--labels") a.options.label_rule = parse_label_rule(next());
     else if (s == "-w") a.options.w = std::stod(next());
     else if (s == "--bin-weight") a.options.bin_weight = std::stod(next());
+    else if (s == "--drift-reach") a.options.drift_reach = std::stod(next());
     else if (s == "--area-bins") a.pipeline.area_bins = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--rnum") a.pipeline.rnum = static_cast<std::uint32_t>(std::stoul(next()));
     else positional.push_back(s);
     if (s.starts_with("-"))
       a.label += (a.label.empty() ? "" : " ") + s +
-                 (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--bin-weight"
+                 (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--bin-weight" ||
+                          s == "--drift-reach"
                       ? " " + std::string(argv[i])
                       : "");
   }

@@ -52,7 +52,10 @@ bool set_setting(Configuration& c, const std::string& key, const nlohmann::json&
   MatchOptions& m = c.match;
   if (key == "w") m.w = setting_value<double>(value, key, what, 0, 1);
   else if (key == "bin_weight") m.bin_weight = setting_value<double>(value, key, what, 0, 1);
-  else if (key == "boundary_sets") m.boundary_sets = setting_value<bool>(value, key, what, 0, 1);
+  else if (key == "drift_reach") {
+    m.drift_reach = setting_value<double>(value, key, what, 0, 1);
+    if (m.drift_reach == 0) throw InputError(fmt::format("{}: drift_reach must be a number in (0, 1]", what));
+  } else if (key == "boundary_sets") m.boundary_sets = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "matched_adjacency") m.matched_adjacency = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "unpack_removed") m.unpack_removed = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "drift_credit") m.drift_credit = setting_value<bool>(value, key, what, 0, 1);

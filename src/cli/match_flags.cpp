@@ -1,5 +1,6 @@
 #include "cli/match_flags.h"
 
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -29,6 +30,7 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   options.unpack_removed = d.unpack_removed;
   options.bin_weight = d.bin_weight;
   options.drift_credit = d.drift_credit;
+  options.drift_reach = d.drift_reach;
   auto* o = cmd.add_option("-w,--weight", options.w, "Weight w of area against length in sim (section 5.4)")
                 ->check(in_range(0.0, 1.0))
                 ->capture_default_str();
@@ -59,6 +61,12 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
                    "Count attribute that crossed a range boundary between two matched pairs as matched (not in the "
                    "paper; docs/matching.md section 14)");
   bind_match(b, o, options.drift_credit, &MatchOptions::drift_credit);
+  o = cmd.add_option("--drift-reach", options.drift_reach,
+                     "With the drift credit: how far in mu_n attribute may have drifted; only attribute that near a "
+                     "range boundary counts as crossed (1: no cap; docs/matching.md section 14)")
+          ->check(in_range(std::nextafter(0.0, 1.0), 1.0))
+          ->capture_default_str();
+  bind_match(b, o, options.drift_reach, &MatchOptions::drift_reach);
 }
 
 }  // namespace topomatch::cli

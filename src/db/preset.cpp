@@ -40,6 +40,7 @@ Configuration preset_configuration(std::string_view name) {
     c.match.matched_adjacency = true;
     c.match.label_rule = LabelRule::none;
     c.match.drift_credit = true;
+    c.match.drift_reach = 1.0 / 64;  // one finest range at rnum 7 (docs/matching.md section 14)
     return c;
   }
   throw InputError(fmt::format("unknown preset '{}' (known: {})", name, fmt::join(preset_names(), ", ")));
@@ -65,7 +66,8 @@ nlohmann::ordered_json match_options_to_json(const MatchOptions& o) {
           {"label_rule", label_rule_name(o.label_rule)},
           {"unpack_removed", o.unpack_removed},
           {"bin_weight", o.bin_weight},
-          {"drift_credit", o.drift_credit}};
+          {"drift_credit", o.drift_credit},
+          {"drift_reach", o.drift_reach}};
 }
 
 namespace {
@@ -98,7 +100,11 @@ MatchOptions match_options_from_json(const nlohmann::json& j, MatchOptions o) {
       o.label_rule = parse_label_rule(v.get<std::string>());
     } else if (key == "unpack_removed") o.unpack_removed = boolean(v, key);
     else if (key == "bin_weight") o.bin_weight = number_in(v, key, 0, 1);
-    else throw InputError(fmt::format("'{}' is not a matching option (known: {})", key, known_keys()));
+    else if (key == "drift_credit") o.drift_credit = boolean(v, key);
+    else if (key == "drift_reach") {
+      o.drift_reach = number_in(v, key, 0, 1);
+      if (o.drift_reach == 0) throw InputError("matching option drift_reach = 0 outside (0, 1]");
+    } else throw InputError(fmt::format("'{}' is not a matching option (known: {})", key, known_keys()));
   }
   return o;
 }

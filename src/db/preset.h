@@ -29,7 +29,8 @@ std::vector<std::string> preset_names();
 
 /// The configuration of a preset: "paper" gives PipelineOptions{} and
 /// MatchOptions{}; "topomatch" adds 7 curvature area bins (section 7) compared
-/// with bin weight 0.5, matched adjacency and no MLIST rule. Throws InputError naming the presets
+/// with bin weight 0.5, matched adjacency, no MLIST rule and the drift credit
+/// with a reach of 1/64 of mu_n. Throws InputError naming the presets
 /// for an unknown name.
 Configuration preset_configuration(std::string_view name);
 
@@ -39,7 +40,7 @@ const char* label_rule_name(LabelRule rule);
 LabelRule parse_label_rule(std::string_view name);
 
 /// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency",
-/// "label_rule", "unpack_removed", "bin_weight", "drift_credit"}.
+/// "label_rule", "unpack_removed", "bin_weight", "drift_credit", "drift_reach"}.
 nlohmann::ordered_json match_options_to_json(const MatchOptions& options);
 
 /// The inverse of match_options_to_json for the keys `j` holds (an object;

@@ -87,7 +87,8 @@ struct MatchScratch::Impl {
   std::vector<std::pair<std::uint32_t, Attribute>> matched_m, matched_n;
   // MatchOptions::drift_credit: residual excess per element and component,
   // element pairs (lower range, upper range) adjacent in MRG 0 and in MRG 1.
-  std::vector<double> drift_excess, drift_side0;
+  std::vector<double> drift_excess, drift_side0, drift_near;
+  std::vector<std::uint32_t> drift_walk;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> drift_edges, drift_edges_other, drift_edges_both;
 };
 
@@ -106,6 +107,8 @@ void check_options(const MatchOptions& o) {
   if (!(o.w >= 0 && o.w <= 1)) throw InputError(fmt::format("match: w = {} outside [0, 1]", o.w));
   if (!(o.bin_weight >= 0 && o.bin_weight <= 1))
     throw InputError(fmt::format("match: bin_weight = {} outside [0, 1]", o.bin_weight));
+  if (!(o.drift_reach > 0 && o.drift_reach <= 1))
+    throw InputError(fmt::format("match: drift_reach = {} outside (0, 1]", o.drift_reach));
   if (o.max_exhaustive_set < 2 || o.max_exhaustive_set > 16)
     throw InputError(fmt::format("match: max_exhaustive_set = {} outside [2, 16]", o.max_exhaustive_set));
 }
@@ -126,6 +129,7 @@ public:
         unpack_removed_(o.unpack_removed),
         bin_weight_(o.bin_weight),
         drift_credit_(o.drift_credit),
+        drift_reach_(o.drift_reach),
         scratch_(sc),
         stats_(stats) {}
 
@@ -507,6 +511,49 @@ private:
     }
   }
 
+  // Attribute components (as element_components) of the part of side t's
+  // nodes of MPAIR element k that lies in the level-`depth` range next to the
+  // element's upper (top) or lower boundary: the descendants reached by
+  // always taking the upper (lower) half of a node's range.
+  void boundary_components(std::uint32_t t, std::uint32_t k, bool top, std::uint32_t depth, std::uint32_t bins,
+                           double* out) {
+    const PreparedMrg& g = *mrg_[t];
+    const std::uint32_t b = t == 0 ? scratch_.pair_off[k] : scratch_.pair_mid[k];
+    const std::uint32_t e = t == 0 ? scratch_.pair_mid[k] : scratch_.pair_off[k + 1];
+    auto& walk = scratch_.drift_walk;
+    walk.assign(scratch_.pair_nodes.begin() + b, scratch_.pair_nodes.begin() + e);
+    std::fill(out, out + 2 + bins, 0.0);
+    while (!walk.empty()) {
+      const std::uint32_t x = walk.back();
+      walk.pop_back();
+      if (g.level(x) < depth) {
+        const std::uint32_t half = 2 * g.range(x) + (top ? 1 : 0);
+        for (std::uint32_t c : g.children(x))
+          if (g.range(c) == half) walk.push_back(c);
+        continue;
+      }
+      out[0] += g.attr(x).a;
+      out[1] += g.attr(x).l;
+      for (std::uint32_t c = 0; c < bins; ++c) out[2 + c] += g.bins(x)[c];
+    }
+  }
+
+  // MatchOptions::drift_reach: the most of each component that can have
+  // crossed the boundary between P (below) and Q (above) by a drift of one
+  // level-depth range: near[0 .. nc) for a move from P on side 0 to Q on side
+  // 1 (the smaller of P's top piece on side 0 and Q's bottom piece on side 1),
+  // near[nc .. 2 nc) for a move from Q on side 0 to P on side 1.
+  void drift_caps(std::uint32_t p, std::uint32_t q, std::uint32_t depth, std::uint32_t bins, double* near) {
+    const std::uint32_t nc = 2 + bins;
+    double* piece = near + 2 * nc;  // 2 nc more: scratch
+    boundary_components(0, p, true, depth, bins, near);
+    boundary_components(1, q, false, depth, bins, piece);
+    for (std::uint32_t c = 0; c < nc; ++c) near[c] = std::min(near[c], piece[c]);
+    boundary_components(0, q, false, depth, bins, near + nc);
+    boundary_components(1, p, true, depth, bins, piece);
+    for (std::uint32_t c = 0; c < nc; ++c) near[nc + c] = std::min(near[nc + c], piece[c]);
+  }
+
   // MatchOptions::drift_credit: MPAIR elements P (range r) and Q (range r + 1)
   // joined by a same-level R-edge in both MRGs share a boundary; attribute
   // that one MRG has in excess in P and the other in Q moved across that
@@ -547,15 +594,26 @@ private:
     both.clear();
     std::set_intersection(edges.begin(), edges.end(), scratch_.drift_edges_other.begin(),
                           scratch_.drift_edges_other.end(), std::back_inserter(both));
+    // The reach as a piece of level `depth` (the finest whose ranges are at
+    // least drift_reach wide) scaled by `fill` (drift_reach over its width).
+    const std::uint32_t finest = mrg_[0]->rnum() - 1;
+    std::uint32_t depth = 0;
+    while (depth < finest && std::ldexp(drift_reach_, static_cast<int>(depth) + 1) <= 1) ++depth;
+    const double fill = std::min(1.0, std::ldexp(drift_reach_, static_cast<int>(depth)));
+    auto& near = scratch_.drift_near;
+    near.resize(4 * std::size_t{nc});
     double credit = 0;
     for (const auto& [p, q] : both) {
       double* ep = excess.data() + std::size_t{p} * nc;
       double* eq = excess.data() + std::size_t{q} * nc;
+      const bool capped = fill < 1 || depth > mrg_[0]->level(scratch_.pair_nodes[scratch_.pair_off[p]]);
+      if (capped) drift_caps(p, q, depth, nb, near.data());
       double moved_a = 0, moved_l = 0, moved_bins = 0;
       for (std::uint32_t c = 0; c < nc; ++c) {
         double m = 0;
         if (ep[c] < 0 && eq[c] > 0) m = std::min(-ep[c], eq[c]);
         else if (ep[c] > 0 && eq[c] < 0) m = std::min(ep[c], -eq[c]);
+        if (capped) m = std::min(m, fill * near[ep[c] < 0 ? c : nc + c]);
         if (m == 0) continue;
         ep[c] += ep[c] < 0 ? m : -m;
         eq[c] += eq[c] < 0 ? m : -m;
@@ -581,6 +639,7 @@ private:
   bool unpack_removed_;
   double bin_weight_;
   bool drift_credit_;
+  double drift_reach_;
   MatchScratch::Impl& scratch_;  // NLIST, MPAIR, MLISTs and buffers, reused across matches
   MatchStats& stats_;
   double best_mat_ = 0;

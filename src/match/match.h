@@ -69,6 +69,17 @@ struct MatchOptions {
   /// shapes and counts as matched (each amount once). Changes SIM, not which
   /// nodes are matched; SIM(R, R) and the bounds hold (match/bound.h).
   bool drift_credit = false;
+  /// With drift_credit: how far (in mu_n, which spans [0, 1]) attribute may
+  /// have drifted between the two shapes. Only attribute within that reach of
+  /// a boundary can have crossed it, so the credit across the boundary between
+  /// P (below) and Q (above) is at most, per component, the attribute next to
+  /// it: with D the finest level whose ranges (2^-D wide) are at least
+  /// drift_reach wide, for a move from P in one MRG to Q in the other the
+  /// smaller of the first MRG's part of P in P's top level-D range and the
+  /// other's part of Q in Q's bottom one (mirrored for a move down), times
+  /// drift_reach 2^D (at most 1: attribute spread evenly over that range).
+  /// 1 never caps (the whole range may drift). In (0, 1].
+  double drift_reach = 1.0;
 };
 
 /// One element of MPAIR: one node on one side and one or more on the other

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -54,18 +55,65 @@ TEST(DriftCredit, NoCreditWithoutAnEdgeBetweenThePairs) {
   EXPECT_TRUE(same_bits(match(r, s, o).similarity, plain));
 }
 
+// MatchOptions::drift_reach: with rnum 2 the finest ranges are 1/2 wide, so
+// a reach R lets at most 2 R of the smaller near-boundary piece cross: here
+// 0.05 of area moved from range 0 of R (a = 1/4) into range 1 of S (a = 0.3),
+// so the credit is w min(0.05, 2 R min(1/4, 0.3)).
+TEST(DriftCredit, CreditNeverExceedsWhatLiesWithinTheReachOfTheBoundary) {
+  const Mrg r = testing::build_mrg_from_fine(two_ranges(1.0)).mrg;
+  const Mrg s = testing::build_mrg_from_fine(two_ranges(0.8)).mrg;
+  MatchOptions o;
+  const double plain = match(r, s, o).similarity;
+  o.drift_credit = true;
+  for (double reach : {1.0, 0.5, 0.1, 1.0 / 16, 1.0 / 32, 1.0 / 256}) {
+    o.drift_reach = reach;
+    const double single_boundary = std::min(0.05, std::min(1.0, 2 * reach) * 0.25);
+    EXPECT_NEAR(match(r, s, o).similarity, plain + 0.5 * single_boundary, 1e-12) << "reach " << reach;
+  }
+}
+
+// At a coarser level only the finest pieces next to the boundary can have
+// crossed it, not the whole of the two ranges: rnum 3, four finest ranges;
+// S moved 0.5 (of 4) from finest range 1 into 2, which is level 1's boundary.
+// Level 1 then may credit at most the smaller of R's finest range 1 (1 of 4)
+// and S's finest range 2 (1.5 of 4), times reach / (1/4).
+TEST(DriftCredit, CoarseLevelsAreCappedByTheFinestPiecesAtTheBoundary) {
+  FineGraph g, h;
+  g.rnum = h.rnum = 3;
+  g.nodes = {{0, 1, 1}, {1, 1, 1}, {2, 1, 1}, {3, 1, 1}};
+  h.nodes = {{0, 1, 1}, {1, 0.5, 1}, {2, 1.5, 1}, {3, 1, 1}};
+  g.edges = h.edges = {{0, 1}, {1, 2}, {2, 3}};
+  const Mrg r = testing::build_mrg_from_fine(g).mrg, s = testing::build_mrg_from_fine(h).mrg;
+  auto level1 = [&](const MatchOptions& o) {
+    double sum = 0;
+    for (const MatchedPair& p : match(r, s, o).pairs)
+      if (p.level == 1) sum += p.sim;
+    return sum;
+  };
+  MatchOptions o;
+  const double plain = level1(o);   // loses 0.5 / 4 / 3 of area at level 1
+  const double unit = 1.0 / 4 / 3;  // raw attribute 1 at one level, normalised
+  o.drift_credit = true;
+  for (double reach : {1.0, 0.25, 1.0 / 16}) {
+    o.drift_reach = reach;
+    const double cap = std::min(1.0, 4 * reach) * std::min(1.0, 1.5) * unit;
+    EXPECT_NEAR(level1(o), plain + 0.5 * std::min(0.5 * unit, cap), 1e-12) << "reach " << reach;
+  }
+}
+
 // On random MRGs and their perturbed copies, for every label rule and with
-// matched adjacency off and on: SIM(R, R) = 1, argument-order freedom bit for
+// matched adjacency off and on, with and without a reach: SIM(R, R) = 1, argument-order freedom bit for
 // bit, similarity() == match(), pair sims sum to SIM, the credit never lowers
 // SIM, and SIM stays under the drift-aware bound of match/bound.h.
 TEST(DriftCredit, KeepsTheInvariantsAndTheBound) {
   MatchScratch scratch;
   for (LabelRule rule : {LabelRule::every_path, LabelRule::none}) {
-    for (int variant = 0; variant < 2; ++variant) {
+    for (int variant = 0; variant < 4; ++variant) {
       MatchOptions o;
       o.label_rule = rule;
-      o.matched_adjacency = variant == 1;
+      o.matched_adjacency = variant % 2 == 1;
       o.drift_credit = true;
+      o.drift_reach = variant < 2 ? 1.0 : 1.0 / 64;
       MatchOptions plain = o;
       plain.drift_credit = false;
       for (std::uint64_t seed = 0; seed < 80; ++seed) {
