@@ -96,7 +96,10 @@ private:
 /// range boundary), so per level and per term (a, l) the bound is the smaller
 /// of the sum over ranges of min(R_r, S_{r-1} + S_r + S_{r+1}) and the same
 /// with R and S exchanged (area bins are covered: per cell their minima sum to
-/// at most the areas'). O((ranges of R + ranges of S) log).
+/// at most the areas'). options.drift_reach only lowers each credit, and a
+/// capped credit still pairs each unit of one MRG's attribute with at most one
+/// unit of the other's in an adjacent range, so the same bound holds for every
+/// reach. O((ranges of R + ranges of S) log).
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options);
 /// The same with the entry's sums compact (rounded up: the bound only grows).
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options);

@@ -66,7 +66,11 @@ TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
 // finest level of the hand's pose 6 (0.894 of 1/rnum) and of the snake's
 // pose 9 (0.895); most of the loss is attribute differences of matched pairs
 // that the drift credit cannot pair up (not between two pairs adjacent in
-// both MRGs), the rest nodes left unmatched.
+// both MRGs, or moved across more than one range), the rest nodes left
+// unmatched (hand: 0.073 pair difference, 0.033 unmatched; snake: 0.091 and
+// 0.014). The drift reach does not cap the finest level and leaves them as
+// they were; a credit across more ranges would cover them but is the cascade
+// the reach prevents.
 bool known_level_shortfall(const std::string& name, unsigned pose) {
   return (name == "hand" && pose == 6) || (name == "snake" && pose == 9);
 }
