@@ -557,8 +557,9 @@ private:
   // MatchOptions::drift_credit: MPAIR elements P (range r) and Q (range r + 1)
   // joined by a same-level R-edge in both MRGs share a boundary; attribute
   // that one MRG has in excess in P and the other in Q moved across that
-  // boundary and is credited as matched. Elements are visited in MPAIR order,
-  // each amount is credited once (residuals). Returns the credit; half of
+  // boundary and is credited as matched, at most what lies within
+  // MatchOptions::drift_reach of the boundary. Elements are visited in MPAIR
+  // order, each amount is credited once (residuals). Returns the credit; half of
   // each edge's credit is added to the sim of each of its two pairs.
   double credit_drift(std::vector<MatchedPair>* pairs) {
     const std::uint32_t count = static_cast<std::uint32_t>(scratch_.pair_mid.size());
@@ -574,9 +575,31 @@ private:
       element_components(1, k, nb, e);
       for (std::uint32_t c = 0; c < nc; ++c) e[c] -= side0[c];
     }
-    auto& edges = scratch_.drift_edges;
+    collect_drift_edges(count);
+    // The reach as a piece of level `depth` (the finest whose ranges are at
+    // least drift_reach wide) scaled by `fill` (drift_reach over its width).
+    const std::uint32_t finest = mrg_[0]->rnum() - 1;
+    std::uint32_t depth = 0;
+    while (depth < finest && std::ldexp(drift_reach_, static_cast<int>(depth) + 1) <= 1) ++depth;
+    const double fill = std::min(1.0, std::ldexp(drift_reach_, static_cast<int>(depth)));
+    scratch_.drift_near.resize(4 * std::size_t{nc});
+    double credit = 0;
+    for (const auto& [p, q] : scratch_.drift_edges_both) {
+      const double v = credit_edge(p, q, nb, depth, fill);
+      credit += v;
+      if (pairs) {
+        (*pairs)[p].sim += 0.5 * v;
+        (*pairs)[q].sim += 0.5 * v;
+      }
+    }
+    return credit;
+  }
+
+  // The pairs (lower range, upper range) of MPAIR elements joined by a
+  // same-level R-edge in both MRGs, sorted, into scratch_.drift_edges_both.
+  void collect_drift_edges(std::uint32_t count) {
     for (std::uint32_t t = 0; t < 2; ++t) {
-      auto& list = t == 0 ? edges : scratch_.drift_edges_other;
+      auto& list = t == 0 ? scratch_.drift_edges : scratch_.drift_edges_other;
       list.clear();
       const PreparedMrg& g = *mrg_[t];
       const auto& sd = scratch_.side[t];
@@ -592,42 +615,39 @@ private:
     }
     auto& both = scratch_.drift_edges_both;
     both.clear();
-    std::set_intersection(edges.begin(), edges.end(), scratch_.drift_edges_other.begin(),
+    std::set_intersection(scratch_.drift_edges.begin(), scratch_.drift_edges.end(), scratch_.drift_edges_other.begin(),
                           scratch_.drift_edges_other.end(), std::back_inserter(both));
-    // The reach as a piece of level `depth` (the finest whose ranges are at
-    // least drift_reach wide) scaled by `fill` (drift_reach over its width).
-    const std::uint32_t finest = mrg_[0]->rnum() - 1;
-    std::uint32_t depth = 0;
-    while (depth < finest && std::ldexp(drift_reach_, static_cast<int>(depth) + 1) <= 1) ++depth;
-    const double fill = std::min(1.0, std::ldexp(drift_reach_, static_cast<int>(depth)));
-    auto& near = scratch_.drift_near;
-    near.resize(4 * std::size_t{nc});
-    double credit = 0;
-    for (const auto& [p, q] : both) {
-      double* ep = excess.data() + std::size_t{p} * nc;
-      double* eq = excess.data() + std::size_t{q} * nc;
-      const bool capped = fill < 1 || depth > mrg_[0]->level(scratch_.pair_nodes[scratch_.pair_off[p]]);
-      if (capped) drift_caps(p, q, depth, nb, near.data());
-      double moved_a = 0, moved_l = 0, moved_bins = 0;
-      for (std::uint32_t c = 0; c < nc; ++c) {
-        double m = 0;
-        if (ep[c] < 0 && eq[c] > 0) m = std::min(-ep[c], eq[c]);
-        else if (ep[c] > 0 && eq[c] < 0) m = std::min(ep[c], -eq[c]);
-        if (capped) m = std::min(m, fill * near[ep[c] < 0 ? c : nc + c]);
+  }
+
+  // The credit across the boundary of elements p (below) and q (above):
+  // opposite residual excesses paired up, each component capped by the
+  // attribute within the reach (level `depth` pieces times `fill`) when p's
+  // level is coarser than depth or fill < 1; residuals updated.
+  double credit_edge(std::uint32_t p, std::uint32_t q, std::uint32_t nb, std::uint32_t depth, double fill) {
+    const std::uint32_t nc = 2 + nb;
+    double* ep = scratch_.drift_excess.data() + std::size_t{p} * nc;
+    double* eq = scratch_.drift_excess.data() + std::size_t{q} * nc;
+    const double* near = scratch_.drift_near.data();
+    const bool capped = fill < 1 || depth > mrg_[0]->level(scratch_.pair_nodes[scratch_.pair_off[p]]);
+    bool caps_known = false;  // computed on the first component that moved
+    double moved_a = 0, moved_l = 0, moved_bins = 0;
+    for (std::uint32_t c = 0; c < nc; ++c) {
+      double m = 0;
+      if (ep[c] < 0 && eq[c] > 0) m = std::min(-ep[c], eq[c]);
+      else if (ep[c] > 0 && eq[c] < 0) m = std::min(ep[c], -eq[c]);
+      if (m == 0) continue;
+      if (capped) {
+        if (!caps_known) drift_caps(p, q, depth, nb, scratch_.drift_near.data());
+        caps_known = true;
+        m = std::min(m, fill * near[ep[c] < 0 ? c : nc + c]);
         if (m == 0) continue;
-        ep[c] += ep[c] < 0 ? m : -m;
-        eq[c] += eq[c] < 0 ? m : -m;
-        (c == 0 ? moved_a : c == 1 ? moved_l : moved_bins) += m;
       }
-      const double area = nb ? (1 - bin_weight_) * moved_a + bin_weight_ * moved_bins : moved_a;
-      const double v = w_ * area + (1 - w_) * moved_l;
-      credit += v;
-      if (pairs) {
-        (*pairs)[p].sim += 0.5 * v;
-        (*pairs)[q].sim += 0.5 * v;
-      }
+      ep[c] += ep[c] < 0 ? m : -m;
+      eq[c] += eq[c] < 0 ? m : -m;
+      (c == 0 ? moved_a : c == 1 ? moved_l : moved_bins) += m;
     }
-    return credit;
+    const double area = nb ? (1 - bin_weight_) * moved_a + bin_weight_ * moved_bins : moved_a;
+    return w_ * area + (1 - w_) * moved_l;
   }
 
   const PreparedMrg* mrg_[2];  // the two MRGs in canonical order (side 0, side 1)
