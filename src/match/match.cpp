@@ -87,7 +87,8 @@ struct MatchScratch::Impl {
   std::vector<std::pair<std::uint32_t, Attribute>> matched_m, matched_n;
   // MatchOptions::drift_credit: residual excess per element and component,
   // element pairs (lower range, upper range) adjacent in MRG 0 and in MRG 1.
-  std::vector<double> drift_excess, drift_side0;
+  std::vector<double> drift_excess, drift_side0, drift_near;
+  std::vector<std::uint32_t> drift_walk;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> drift_edges, drift_edges_other, drift_edges_both;
 };
 
@@ -106,6 +107,8 @@ void check_options(const MatchOptions& o) {
   if (!(o.w >= 0 && o.w <= 1)) throw InputError(fmt::format("match: w = {} outside [0, 1]", o.w));
   if (!(o.bin_weight >= 0 && o.bin_weight <= 1))
     throw InputError(fmt::format("match: bin_weight = {} outside [0, 1]", o.bin_weight));
+  if (!(o.drift_reach > 0 && o.drift_reach <= 1))
+    throw InputError(fmt::format("match: drift_reach = {} outside (0, 1]", o.drift_reach));
   if (o.max_exhaustive_set < 2 || o.max_exhaustive_set > 16)
     throw InputError(fmt::format("match: max_exhaustive_set = {} outside [2, 16]", o.max_exhaustive_set));
 }
@@ -126,6 +129,7 @@ public:
         unpack_removed_(o.unpack_removed),
         bin_weight_(o.bin_weight),
         drift_credit_(o.drift_credit),
+        drift_reach_(o.drift_reach),
         scratch_(sc),
         stats_(stats) {}
 
@@ -507,11 +511,55 @@ private:
     }
   }
 
+  // Attribute components (as element_components) of the part of side t's
+  // nodes of MPAIR element k that lies in the level-`depth` range next to the
+  // element's upper (top) or lower boundary: the descendants reached by
+  // always taking the upper (lower) half of a node's range.
+  void boundary_components(std::uint32_t t, std::uint32_t k, bool top, std::uint32_t depth, std::uint32_t bins,
+                           double* out) {
+    const PreparedMrg& g = *mrg_[t];
+    const std::uint32_t b = t == 0 ? scratch_.pair_off[k] : scratch_.pair_mid[k];
+    const std::uint32_t e = t == 0 ? scratch_.pair_mid[k] : scratch_.pair_off[k + 1];
+    auto& walk = scratch_.drift_walk;
+    walk.assign(scratch_.pair_nodes.begin() + b, scratch_.pair_nodes.begin() + e);
+    std::fill(out, out + 2 + bins, 0.0);
+    while (!walk.empty()) {
+      const std::uint32_t x = walk.back();
+      walk.pop_back();
+      if (g.level(x) < depth) {
+        const std::uint32_t half = 2 * g.range(x) + (top ? 1 : 0);
+        for (std::uint32_t c : g.children(x))
+          if (g.range(c) == half) walk.push_back(c);
+        continue;
+      }
+      out[0] += g.attr(x).a;
+      out[1] += g.attr(x).l;
+      for (std::uint32_t c = 0; c < bins; ++c) out[2 + c] += g.bins(x)[c];
+    }
+  }
+
+  // MatchOptions::drift_reach: the most of each component that can have
+  // crossed the boundary between P (below) and Q (above) by a drift of one
+  // level-depth range: near[0 .. nc) for a move from P on side 0 to Q on side
+  // 1 (the smaller of P's top piece on side 0 and Q's bottom piece on side 1),
+  // near[nc .. 2 nc) for a move from Q on side 0 to P on side 1.
+  void drift_caps(std::uint32_t p, std::uint32_t q, std::uint32_t depth, std::uint32_t bins, double* near) {
+    const std::uint32_t nc = 2 + bins;
+    double* piece = near + 2 * nc;  // 2 nc more: scratch
+    boundary_components(0, p, true, depth, bins, near);
+    boundary_components(1, q, false, depth, bins, piece);
+    for (std::uint32_t c = 0; c < nc; ++c) near[c] = std::min(near[c], piece[c]);
+    boundary_components(0, q, false, depth, bins, near + nc);
+    boundary_components(1, p, true, depth, bins, piece);
+    for (std::uint32_t c = 0; c < nc; ++c) near[nc + c] = std::min(near[nc + c], piece[c]);
+  }
+
   // MatchOptions::drift_credit: MPAIR elements P (range r) and Q (range r + 1)
   // joined by a same-level R-edge in both MRGs share a boundary; attribute
   // that one MRG has in excess in P and the other in Q moved across that
-  // boundary and is credited as matched. Elements are visited in MPAIR order,
-  // each amount is credited once (residuals). Returns the credit; half of
+  // boundary and is credited as matched, at most what lies within
+  // MatchOptions::drift_reach of the boundary. Elements are visited in MPAIR
+  // order, each amount is credited once (residuals). Returns the credit; half of
   // each edge's credit is added to the sim of each of its two pairs.
   double credit_drift(std::vector<MatchedPair>* pairs) {
     const std::uint32_t count = static_cast<std::uint32_t>(scratch_.pair_mid.size());
@@ -527,9 +575,31 @@ private:
       element_components(1, k, nb, e);
       for (std::uint32_t c = 0; c < nc; ++c) e[c] -= side0[c];
     }
-    auto& edges = scratch_.drift_edges;
+    collect_drift_edges(count);
+    // The reach as a piece of level `depth` (the finest whose ranges are at
+    // least drift_reach wide) scaled by `fill` (drift_reach over its width).
+    const std::uint32_t finest = mrg_[0]->rnum() - 1;
+    std::uint32_t depth = 0;
+    while (depth < finest && std::ldexp(drift_reach_, static_cast<int>(depth) + 1) <= 1) ++depth;
+    const double fill = std::min(1.0, std::ldexp(drift_reach_, static_cast<int>(depth)));
+    scratch_.drift_near.resize(4 * std::size_t{nc});
+    double credit = 0;
+    for (const auto& [p, q] : scratch_.drift_edges_both) {
+      const double v = credit_edge(p, q, nb, depth, fill);
+      credit += v;
+      if (pairs) {
+        (*pairs)[p].sim += 0.5 * v;
+        (*pairs)[q].sim += 0.5 * v;
+      }
+    }
+    return credit;
+  }
+
+  // The pairs (lower range, upper range) of MPAIR elements joined by a
+  // same-level R-edge in both MRGs, sorted, into scratch_.drift_edges_both.
+  void collect_drift_edges(std::uint32_t count) {
     for (std::uint32_t t = 0; t < 2; ++t) {
-      auto& list = t == 0 ? edges : scratch_.drift_edges_other;
+      auto& list = t == 0 ? scratch_.drift_edges : scratch_.drift_edges_other;
       list.clear();
       const PreparedMrg& g = *mrg_[t];
       const auto& sd = scratch_.side[t];
@@ -545,31 +615,39 @@ private:
     }
     auto& both = scratch_.drift_edges_both;
     both.clear();
-    std::set_intersection(edges.begin(), edges.end(), scratch_.drift_edges_other.begin(),
+    std::set_intersection(scratch_.drift_edges.begin(), scratch_.drift_edges.end(), scratch_.drift_edges_other.begin(),
                           scratch_.drift_edges_other.end(), std::back_inserter(both));
-    double credit = 0;
-    for (const auto& [p, q] : both) {
-      double* ep = excess.data() + std::size_t{p} * nc;
-      double* eq = excess.data() + std::size_t{q} * nc;
-      double moved_a = 0, moved_l = 0, moved_bins = 0;
-      for (std::uint32_t c = 0; c < nc; ++c) {
-        double m = 0;
-        if (ep[c] < 0 && eq[c] > 0) m = std::min(-ep[c], eq[c]);
-        else if (ep[c] > 0 && eq[c] < 0) m = std::min(ep[c], -eq[c]);
+  }
+
+  // The credit across the boundary of elements p (below) and q (above):
+  // opposite residual excesses paired up, each component capped by the
+  // attribute within the reach (level `depth` pieces times `fill`) when p's
+  // level is coarser than depth or fill < 1; residuals updated.
+  double credit_edge(std::uint32_t p, std::uint32_t q, std::uint32_t nb, std::uint32_t depth, double fill) {
+    const std::uint32_t nc = 2 + nb;
+    double* ep = scratch_.drift_excess.data() + std::size_t{p} * nc;
+    double* eq = scratch_.drift_excess.data() + std::size_t{q} * nc;
+    const double* near = scratch_.drift_near.data();
+    const bool capped = fill < 1 || depth > mrg_[0]->level(scratch_.pair_nodes[scratch_.pair_off[p]]);
+    bool caps_known = false;  // computed on the first component that moved
+    double moved_a = 0, moved_l = 0, moved_bins = 0;
+    for (std::uint32_t c = 0; c < nc; ++c) {
+      double m = 0;
+      if (ep[c] < 0 && eq[c] > 0) m = std::min(-ep[c], eq[c]);
+      else if (ep[c] > 0 && eq[c] < 0) m = std::min(ep[c], -eq[c]);
+      if (m == 0) continue;
+      if (capped) {
+        if (!caps_known) drift_caps(p, q, depth, nb, scratch_.drift_near.data());
+        caps_known = true;
+        m = std::min(m, fill * near[ep[c] < 0 ? c : nc + c]);
         if (m == 0) continue;
-        ep[c] += ep[c] < 0 ? m : -m;
-        eq[c] += eq[c] < 0 ? m : -m;
-        (c == 0 ? moved_a : c == 1 ? moved_l : moved_bins) += m;
       }
-      const double area = nb ? (1 - bin_weight_) * moved_a + bin_weight_ * moved_bins : moved_a;
-      const double v = w_ * area + (1 - w_) * moved_l;
-      credit += v;
-      if (pairs) {
-        (*pairs)[p].sim += 0.5 * v;
-        (*pairs)[q].sim += 0.5 * v;
-      }
+      ep[c] += ep[c] < 0 ? m : -m;
+      eq[c] += eq[c] < 0 ? m : -m;
+      (c == 0 ? moved_a : c == 1 ? moved_l : moved_bins) += m;
     }
-    return credit;
+    const double area = nb ? (1 - bin_weight_) * moved_a + bin_weight_ * moved_bins : moved_a;
+    return w_ * area + (1 - w_) * moved_l;
   }
 
   const PreparedMrg* mrg_[2];  // the two MRGs in canonical order (side 0, side 1)
@@ -581,6 +659,7 @@ private:
   bool unpack_removed_;
   double bin_weight_;
   bool drift_credit_;
+  double drift_reach_;
   MatchScratch::Impl& scratch_;  // NLIST, MPAIR, MLISTs and buffers, reused across matches
   MatchStats& stats_;
   double best_mat_ = 0;
