@@ -155,12 +155,19 @@ std::vector<double> upper_bounds(const Query& query, std::span<const Entry> entr
   return bounds;
 }
 
-// SIM of the query with a packed MRG, unpacked here (each thread its own).
+// One thread's buffers for comparisons: the matcher's and the unpacked candidate's.
+struct CompareScratch {
+  MatchScratch match;
+  PreparedMrg entry;
+};
+
+// SIM of the query with a packed MRG, unpacked here into the thread's buffer.
 double packed_similarity(const Query& query, const PackedMrg& packed, const Entry& e, const MatchOptions& options,
-                         MatchScratch& scratch) {
-  require_same_rnum(query.mrg->rnum(), packed.rnum(), fmt::format("the query and model '{}'", e.name));
-  const PreparedMrg prepared = packed.prepare(fmt::format("model '{}' ({})", e.name, e.path));
-  return similarity(*query.mrg, prepared, options, scratch);
+                         CompareScratch& scratch) {
+  if (query.mrg->rnum() != packed.rnum())
+    require_same_rnum(query.mrg->rnum(), packed.rnum(), fmt::format("the query and model '{}'", e.name));
+  packed.prepare(scratch.entry, fmt::format("model '{}' ({})", e.name, e.path));
+  return similarity(*query.mrg, scratch.entry, options, scratch.match);
 }
 
 }  // namespace
@@ -176,7 +183,7 @@ SearchResult search(const Query& query, std::span<const Entry> entries, Descript
   require_query_rnum(query, entries);
   for (const Entry& e : entries)
     if (e.mrg.empty()) throw InputError(fmt::format("model '{}' ({}): its MRG is not loaded", e.name, e.path));
-  tbb::enumerable_thread_specific<MatchScratch> scratch;
+  tbb::enumerable_thread_specific<CompareScratch> scratch;
   auto sim = [&](std::size_t i) {
     return packed_similarity(query, entries[i].mrg, entries[i], options.match, scratch.local());
   };
@@ -193,7 +200,7 @@ SearchResult search_fetching(const Query& query, std::span<const Entry> entries,
     for (std::size_t i : round)
       if (entries[i].mrg.empty()) fetched[i] = fetch(i);
   };
-  tbb::enumerable_thread_specific<MatchScratch> scratch;
+  tbb::enumerable_thread_specific<CompareScratch> scratch;
   auto sim = [&](std::size_t i) {
     const PackedMrg& packed = entries[i].mrg.empty() ? fetched[i] : entries[i].mrg;
     const double s = packed_similarity(query, packed, entries[i], options.match, scratch.local());

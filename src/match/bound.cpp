@@ -20,10 +20,28 @@ constexpr double k_steps = 65535.0;
 
 std::uint32_t cell_key(std::uint32_t level, std::uint32_t range) { return (1u << level) - 1 + range; }
 
-// Views of one cell of either kind of sums.
+// Views of one cell of either kind of sums. find(key): the cell of that key,
+// or size() when there is none; O(1) when the cells are dense (cell c has key
+// c, as on a connected surface), else a binary search.
+template <class Cells>
+std::size_t find_cell(const Cells& cells, bool dense, std::uint32_t key) {
+  if (dense) return key < cells.size() ? key : cells.size();
+  std::size_t lo = 0, hi = cells.size();
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (cells.key(mid) < key) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < cells.size() && cells.key(lo) == key ? lo : cells.size();
+}
+
+bool is_dense(const RangeSums& r);
+
 struct ExactCells {
   const RangeSums& s;
+  bool dense = is_dense(s);
   std::size_t size() const { return s.size(); }
+  std::size_t find(std::uint32_t key) const { return find_cell(*this, dense, key); }
   std::uint32_t key(std::size_t c) const { return cell_key(s[c].level, s[c].range); }
   double a(std::size_t c) const { return s[c].a; }
   double l(std::size_t c) const { return s[c].l; }
@@ -32,6 +50,7 @@ struct ExactCells {
 struct CompactCells {
   const CompactRangeSums& s;
   std::size_t size() const { return s.cell_count(); }
+  std::size_t find(std::uint32_t key) const { return find_cell(*this, s.dense(), key); }
   std::uint32_t key(std::size_t c) const { return s.key(c); }
   double a(std::size_t c) const { return s.a(c); }
   double l(std::size_t c) const { return s.l(c); }
@@ -103,14 +122,9 @@ std::uint32_t bins_of(const RangeSums& s) { return s.empty() ? 0 : static_cast<s
 // key), 0 if it has none.
 template <class C>
 double cell_term(const C& cells, std::uint32_t key, int term) {
-  std::size_t lo = 0, hi = cells.size();
-  while (lo < hi) {
-    const std::size_t mid = lo + (hi - lo) / 2;
-    if (cells.key(mid) < key) lo = mid + 1;
-    else hi = mid;
-  }
-  if (lo == cells.size() || cells.key(lo) != key) return 0;
-  return term == 0 ? cells.a(lo) : cells.l(lo);
+  const std::size_t c = cells.find(key);
+  if (c == cells.size()) return 0;
+  return term == 0 ? cells.a(c) : cells.l(c);
 }
 
 // Per level: the sum over the cells x of `from` of min(x, the window of `to`

@@ -314,4 +314,10 @@ PreparedMrg PackedMrg::prepare(const std::string& what) const {
   return PreparedMrg(buffer, what);
 }
 
+void PackedMrg::prepare(PreparedMrg& out, const std::string& what) const {
+  thread_local Mrg buffer;
+  unpack(buffer, what);
+  out.assign(buffer, what);
+}
+
 }  // namespace topomatch

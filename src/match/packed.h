@@ -49,6 +49,9 @@ public:
   /// PreparedMrg(unpack()): the same matcher view as PreparedMrg of the
   /// packed MRG. Same throws.
   PreparedMrg prepare(const std::string& what = "MRG") const;
+  /// The same into `out`, reusing its buffers (PreparedMrg::assign): what a
+  /// search does for each candidate it compares. Same throws.
+  void prepare(PreparedMrg& out, const std::string& what = "MRG") const;
 
 private:
   std::vector<std::byte> bytes_;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <tuple>
 
 #include <fmt/format.h>
 
@@ -17,27 +16,40 @@ namespace {
   throw InputError(fmt::format("{}: {}", what, reason));
 }
 
-struct Directed {
-  std::uint32_t from, to;
-  std::uint8_t slot;
-  friend bool operator<(const Directed& x, const Directed& y) {
-    return std::tie(x.from, x.to) < std::tie(y.from, y.to);
-  }
-  friend bool operator==(const Directed& x, const Directed& y) { return x.from == y.from && x.to == y.to; }
-};
-
-// CSR from directed entries sorted by (from, to).
-void build_csr(const std::vector<Directed>& entries, std::uint32_t n, std::vector<std::uint32_t>& off,
+// A CSR (off: n + 1, data, slots) of the directed entries that
+// for_each(emit) emits as emit(from, to, slot): each node's neighbours in
+// increasing id, without repeats. Counting by `from`, then a sort of each
+// node's few entries; buffers are the caller's thread's.
+template <class ForEach>
+void build_csr(std::uint32_t n, const ForEach& for_each, std::vector<std::uint32_t>& off,
                std::vector<std::uint32_t>& data, std::vector<std::uint8_t>* slots) {
+  thread_local std::vector<std::uint64_t> keys;  // (to << 8) | slot, by from
+  thread_local std::vector<std::uint32_t> cursor;
   off.assign(n + 1, 0);
-  for (const auto& e : entries) ++off[e.from + 1];
+  for_each([&](std::uint32_t from, std::uint32_t, std::uint8_t) { ++off[from + 1]; });
   for (std::uint32_t i = 0; i < n; ++i) off[i + 1] += off[i];
-  data.resize(entries.size());
-  if (slots) slots->resize(entries.size());
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    data[k] = entries[k].to;
-    if (slots) (*slots)[k] = entries[k].slot;
+  keys.resize(off[n]);
+  cursor.assign(off.begin(), off.end() - 1);
+  for_each([&](std::uint32_t from, std::uint32_t to, std::uint8_t slot) {
+    keys[cursor[from]++] = (std::uint64_t{to} << 8) | slot;
+  });
+  data.resize(off[n]);
+  if (slots) slots->resize(off[n]);
+  std::uint32_t kept = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t begin = off[i], end = off[i + 1];
+    std::sort(keys.begin() + begin, keys.begin() + end);
+    off[i] = kept;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      if (k > begin && keys[k] >> 8 == keys[k - 1] >> 8) continue;
+      data[kept] = static_cast<std::uint32_t>(keys[k] >> 8);
+      if (slots) (*slots)[kept] = static_cast<std::uint8_t>(keys[k] & 0xff);
+      ++kept;
+    }
   }
+  off[n] = kept;
+  data.resize(kept);
+  if (slots) slots->resize(kept);
 }
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
@@ -53,12 +65,14 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 
 }  // namespace
 
-PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) {
+PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) { assign(mrg, what); }
+
+void PreparedMrg::assign(const Mrg& mrg, const std::string& what) {
   read_levels(mrg, what);
   read_nodes(mrg, what);
   derive_children();
   read_edges(mrg, what);
-  compute_content_key();
+  compute_fingerprint();
 }
 
 void PreparedMrg::read_levels(const Mrg& mrg, const std::string& what) {
@@ -121,9 +135,11 @@ void PreparedMrg::derive_children() {
     if (parent_[i] != none) ++child_off_[parent_[i] + 1];
   for (std::uint32_t i = 0; i < n; ++i) child_off_[i + 1] += child_off_[i];
   child_.resize(child_off_[n]);
-  std::vector<std::uint32_t> fill(child_off_.begin(), child_off_.end() - 1);
+  // child_off_[p] serves as p's cursor, then is shifted back to p's start.
   for (std::uint32_t i = 0; i < n; ++i)
-    if (parent_[i] != none) child_[fill[parent_[i]]++] = i;
+    if (parent_[i] != none) child_[child_off_[parent_[i]]++] = i;
+  for (std::uint32_t i = n; i > 0; --i) child_off_[i] = child_off_[i - 1];
+  child_off_[0] = 0;
 }
 
 void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
@@ -132,20 +148,12 @@ void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
     if (!e.lower.valid() || !e.upper.valid() || e.lower.value >= n || e.upper.value >= n)
       fail(what, fmt::format("{} R-edge {} has an invalid end", kind, k));
   };
-  std::vector<Directed> up_entries, down_entries, all_entries;
-  up_entries.reserve(mrg.edges.size());
-  down_entries.reserve(mrg.edges.size());
-  all_entries.reserve(2 * (mrg.edges.size() + mrg.cross_edges.size()));
   for (std::size_t k = 0; k < mrg.edges.size(); ++k) {
     const REdge& e = mrg.edges[k];
     check_ids(e, "same-level", k);
     const std::uint32_t lo = e.lower.value, hi = e.upper.value;
     if (level_[lo] != level_[hi] || range_[lo] + 1 != range_[hi])
       fail(what, fmt::format("same-level R-edge {} ({}, {}) does not join adjacent ranges of one level", k, lo, hi));
-    up_entries.push_back({lo, hi, 0});
-    down_entries.push_back({hi, lo, 0});
-    all_entries.push_back({lo, hi, static_cast<std::uint8_t>(AdjSlot::same_above)});
-    all_entries.push_back({hi, lo, static_cast<std::uint8_t>(AdjSlot::same_below)});
   }
   for (std::size_t k = 0; k < mrg.cross_edges.size(); ++k) {
     const REdge& e = mrg.cross_edges[k];
@@ -159,47 +167,66 @@ void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
     const std::uint64_t start_hi = std::uint64_t{range_[hi]} << llo;
     if (end_lo != start_hi)
       fail(what, fmt::format("cross-level R-edge {} ({}, {}) does not cross one range boundary", k, lo, hi));
-    const bool hi_coarser = lhi < llo;
-    all_entries.push_back(
-        {lo, hi, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::coarser_above : AdjSlot::finer_above)});
-    all_entries.push_back(
-        {hi, lo, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::finer_below : AdjSlot::coarser_below)});
   }
-  for (auto* v : {&up_entries, &down_entries, &all_entries}) {
-    std::sort(v->begin(), v->end());
-    v->erase(std::unique(v->begin(), v->end()), v->end());
-  }
-  build_csr(up_entries, n, up_off_, up_, nullptr);
-  build_csr(down_entries, n, down_off_, down_, nullptr);
-  build_csr(all_entries, n, adj_off_, adj_, &adj_slot_);
+  auto up = [&](const auto& emit) {
+    for (const REdge& e : mrg.edges) emit(e.lower.value, e.upper.value, 0);
+  };
+  auto down = [&](const auto& emit) {
+    for (const REdge& e : mrg.edges) emit(e.upper.value, e.lower.value, 0);
+  };
+  auto all = [&](const auto& emit) {
+    for (const REdge& e : mrg.edges) {
+      emit(e.lower.value, e.upper.value, static_cast<std::uint8_t>(AdjSlot::same_above));
+      emit(e.upper.value, e.lower.value, static_cast<std::uint8_t>(AdjSlot::same_below));
+    }
+    for (const REdge& e : mrg.cross_edges) {
+      const std::uint32_t lo = e.lower.value, hi = e.upper.value;
+      const bool hi_coarser = level_[hi] < level_[lo];
+      emit(lo, hi, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::coarser_above : AdjSlot::finer_above));
+      emit(hi, lo, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::finer_below : AdjSlot::coarser_below));
+    }
+  };
+  build_csr(n, up, up_off_, up_, nullptr);
+  build_csr(n, down, down_off_, down_, nullptr);
+  build_csr(n, all, adj_off_, adj_, &adj_slot_);
 }
 
 // Content key: everything the matcher reads, in a canonical order (R-edges as
 // the (from, to) entries of adj, which are sorted and without repeats).
-void PreparedMrg::compute_content_key() {
+template <class Put>
+void PreparedMrg::for_each_content(Put&& put) const {
   const auto n = static_cast<std::uint32_t>(level_.size());
-  content_.reserve(2 + 4 * std::size_t{n} + adj_.size() + 2);
-  content_.push_back(rnum_);
-  content_.push_back(n);
+  put(rnum_);
+  put(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    content_.push_back((std::uint64_t{level_[i]} << 32) | range_[i]);
-    content_.push_back(std::bit_cast<std::uint64_t>(attr_[i].a));
-    content_.push_back(std::bit_cast<std::uint64_t>(attr_[i].l));
-    for (double b : bins(i)) content_.push_back(std::bit_cast<std::uint64_t>(b));
-    content_.push_back(parent_[i]);
+    put((std::uint64_t{level_[i]} << 32) | range_[i]);
+    put(std::bit_cast<std::uint64_t>(attr_[i].a));
+    put(std::bit_cast<std::uint64_t>(attr_[i].l));
+    for (double b : bins(i)) put(std::bit_cast<std::uint64_t>(b));
+    put(parent_[i]);
   }
-  content_.push_back(adj_.size());
+  put(adj_.size());
   for (std::uint32_t i = 0; i < n; ++i)
-    for (std::uint32_t to : adj(i)) content_.push_back((std::uint64_t{i} << 32) | to);
+    for (std::uint32_t to : adj(i)) put((std::uint64_t{i} << 32) | to);
+}
+
+void PreparedMrg::compute_fingerprint() {
   std::uint64_t h = 0x6a09e667f3bcc908ull;
-  for (std::uint64_t v : content_) h = mix(h, v);
+  for_each_content([&](std::uint64_t v) { h = mix(h, v); });
   fingerprint_ = h;
+}
+
+std::vector<std::uint64_t> PreparedMrg::content() const {
+  std::vector<std::uint64_t> out;
+  out.reserve(2 + (4 + std::size_t{bin_count_}) * level_.size() + adj_.size() + 1);
+  for_each_content([&](std::uint64_t v) { out.push_back(v); });
+  return out;
 }
 
 int PreparedMrg::compare(const PreparedMrg& x, const PreparedMrg& y) {
   if (x.fingerprint_ != y.fingerprint_) return x.fingerprint_ < y.fingerprint_ ? -1 : 1;
-  const auto c = std::lexicographical_compare_three_way(x.content_.begin(), x.content_.end(), y.content_.begin(),
-                                                        y.content_.end());
+  const std::vector<std::uint64_t> cx = x.content(), cy = y.content();
+  const auto c = std::lexicographical_compare_three_way(cx.begin(), cx.end(), cy.begin(), cy.end());
   return c < 0 ? -1 : (c > 0 ? 1 : 0);
 }
 

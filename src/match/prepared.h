@@ -40,6 +40,14 @@ public:
   /// Does not require Mrg::child_offsets (children are derived from parents)
   /// nor part data.
   explicit PreparedMrg(const Mrg& mrg, const std::string& what = "MRG");
+  /// An empty view (rnum 0, no nodes): a buffer for assign().
+  PreparedMrg() = default;
+
+  /// Makes this the view of `mrg`, exactly as PreparedMrg(mrg, what) would,
+  /// reusing this object's buffers (a search unpacks many candidates into one
+  /// per thread). Same checks and throws; on a throw the view is unusable
+  /// until the next successful assign().
+  void assign(const Mrg& mrg, const std::string& what = "MRG");
 
   std::uint32_t rnum() const { return rnum_; }
   std::uint32_t node_count() const { return static_cast<std::uint32_t>(level_.size()); }
@@ -71,7 +79,8 @@ public:
 
   /// Total order on MRG content (rnum, nodes, R-edges): -1, 0 or 1. Two MRGs
   /// compare 0 only if the matcher sees them as identical. A 64-bit
-  /// fingerprint decides first; equal fingerprints fall back to the content.
+  /// fingerprint decides first; equal fingerprints fall back to the content
+  /// (rebuilt then, O(nodes + edges); the fingerprint is all that is kept).
   static int compare(const PreparedMrg& x, const PreparedMrg& y);
   std::uint64_t fingerprint() const { return fingerprint_; }
 
@@ -81,7 +90,12 @@ private:
   void read_nodes(const Mrg& mrg, const std::string& what);   // level, range, attribute, bins, parent
   void derive_children();                                     // CSR children from the parents
   void read_edges(const Mrg& mrg, const std::string& what);   // up, down and adj CSRs with slots
-  void compute_content_key();                                 // content_ and fingerprint_
+  void compute_fingerprint();                                 // fingerprint_ of content()
+  // The content key: everything the matcher reads, in a canonical order.
+  std::vector<std::uint64_t> content() const;
+  // Calls put(v) for each value of the content key, in order.
+  template <class Put>
+  void for_each_content(Put&& put) const;
 
   static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& off,
                                              const std::vector<std::uint32_t>& data, std::uint32_t i) {
@@ -98,7 +112,6 @@ private:
   std::vector<std::uint32_t> up_off_, up_, down_off_, down_;
   std::vector<std::uint32_t> adj_off_, adj_;
   std::vector<std::uint8_t> adj_slot_;
-  std::vector<std::uint64_t> content_;
   std::uint64_t fingerprint_ = 0;
 };
 

@@ -233,11 +233,14 @@ TEST(Packed, UnpacksToTheSamePreparedMrgAndSimilarities) {
   MatchOptions with_bins;
   with_bins.bin_weight = 0.5;
   with_bins.matched_adjacency = true;
+  PreparedMrg buffer;  // reused across MRGs with and without bins, as a search does
   for (std::size_t i = 0; i < mrgs.size(); ++i) {
     const PreparedMrg direct(mrgs[i]);
     const PackedMrg packed = PackedMrg::pack(mrgs[i]);
     const PreparedMrg unpacked = packed.prepare();
     EXPECT_EQ(PreparedMrg::compare(direct, unpacked), 0) << i;
+    packed.prepare(buffer);
+    EXPECT_EQ(PreparedMrg::compare(direct, buffer), 0) << i;
     EXPECT_LT(packed.bytes().size(), direct.node_count() * (24 + 8 * std::size_t{direct.bin_count()}) + 64) << i;
     const PackedMrg again = PackedMrg::from_bytes(packed.bytes(), "again");
     EXPECT_EQ(PreparedMrg::compare(direct, again.prepare()), 0) << i;

@@ -281,5 +281,36 @@ TEST(MatchProperties, ScratchReuseAcrossSizes) {
   }
 }
 
+// PreparedMrg::assign into one buffer, over MRGs of growing and shrinking
+// size, is the view a fresh PreparedMrg gives: the same fingerprint, order
+// and neighbour lists, and the same SIM bit for bit.
+TEST(MatchProperties, AssignReusesBuffersAndEqualsAFreshView) {
+  PreparedMrg reused;
+  MatchScratch scratch;
+  const Mrg query = testing::random_mrg(1000, options_for(3));
+  const PreparedMrg pq(query);
+  for (std::uint64_t seed = 0; seed < 80; ++seed) {
+    const Mrg m = testing::random_mrg(seed, options_for(seed % 2 == 0 ? seed : 3));
+    const PreparedMrg fresh(m);
+    reused.assign(m);
+    ASSERT_EQ(reused.fingerprint(), fresh.fingerprint()) << seed;
+    ASSERT_EQ(PreparedMrg::compare(reused, fresh), 0) << seed;
+    ASSERT_EQ(reused.node_count(), fresh.node_count());
+    for (std::uint32_t i = 0; i < fresh.node_count(); ++i) {
+      const auto a = reused.adj(i), b = fresh.adj(i);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << seed << " node " << i;
+      const auto sa = reused.adj_slots(i), sb = fresh.adj_slots(i);
+      ASSERT_TRUE(std::equal(sa.begin(), sa.end(), sb.begin(), sb.end())) << seed << " node " << i;
+      const auto ua = reused.up(i), ub = fresh.up(i), da = reused.down(i), db = fresh.down(i);
+      ASSERT_TRUE(std::equal(ua.begin(), ua.end(), ub.begin(), ub.end()));
+      ASSERT_TRUE(std::equal(da.begin(), da.end(), db.begin(), db.end()));
+      const auto ca = reused.children(i), cb = fresh.children(i);
+      ASSERT_TRUE(std::equal(ca.begin(), ca.end(), cb.begin(), cb.end()));
+    }
+    if (m.rnum() != query.rnum()) continue;
+    ASSERT_TRUE(same_bits(similarity(pq, reused, {}, scratch), match(query, m).similarity)) << seed;
+  }
+}
+
 }  // namespace
 }  // namespace topomatch
