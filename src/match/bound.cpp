@@ -157,6 +157,55 @@ double drift_bound(const R& r, const S& s, double w) {
   return bound;
 }
 
+// The largest total that x (one side's amounts per range of one level, n
+// ranges) can meet of y when the amount of range i may meet y's in ranges
+// i - 1, i and i + 1, each amount at most once: a transport on a band. The
+// greedy that gives each x[i] to the leftmost y it reaches is optimal here
+// (every y[d] is reachable only from x[d - 1 .. d + 1], so a y left for later
+// can only serve fewer amounts). Consumes x and y.
+double band_transport(double* x, double* y, std::size_t n) {
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = i == 0 ? 0 : i - 1; d <= i + 1 && d < n && x[i] > 0; ++d) {
+      const double m = std::min(x[i], y[d]);
+      x[i] -= m;
+      y[d] -= m;
+      total += m;
+    }
+  return total;
+}
+
+// The a (term 0) or l (term 1) sums of `cells` indexed by cell key (0 where none).
+template <class C>
+void by_key(const C& cells, int term, std::vector<double>& out) {
+  for (std::size_t c = 0; c < cells.size(); ++c) out[cells.key(c)] = term == 0 ? cells.a(c) : cells.l(c);
+}
+
+// A bound under the drift credit, at most drift_bound's: what the matcher
+// counts at one level for one term (a, l) is a transport between the two
+// MRGs' range sums, each amount counted once: matched within one (level,
+// range), or credited across one boundary between ranges r and r + 1 (the
+// credit uses residual excesses, so no amount is counted twice). Its largest
+// total is band_transport per level. Area bins, as in drift_bound, need no
+// term of their own. O(cells of R + cells of S).
+template <class R, class S>
+double drift_transport_bound(const R& r, const S& s, double w) {
+  thread_local std::vector<double> x, y;
+  const std::uint32_t keys = std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
+  double bound = 0;
+  for (int term = 0; term < 2; ++term) {
+    x.assign(keys, 0.0);
+    y.assign(keys, 0.0);
+    by_key(r, term, x);
+    by_key(s, term, y);
+    double sum = 0;
+    for (std::uint32_t first = 0, n = 1; first < keys; first += n, n *= 2)
+      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first));
+    bound += (term == 0 ? w : 1 - w) * sum;
+  }
+  return bound;
+}
+
 }  // namespace
 
 RangeSums range_sums(const PreparedMrg& mrg) {
@@ -271,13 +320,17 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
 }
 
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options) {
-  if (options.drift_credit) return drift_bound(ExactCells{r}, ExactCells{s}, options.w);
+  if (options.drift_credit)
+    return std::min(drift_bound(ExactCells{r}, ExactCells{s}, options.w),
+                    drift_transport_bound(ExactCells{r}, ExactCells{s}, options.w));
   return merged_bound(ExactCells{r}, ExactCells{s}, options.w, compared_bins(bins_of(r), bins_of(s), options),
                       options.bin_weight);
 }
 
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options) {
-  if (options.drift_credit) return drift_bound(ExactCells{r}, CompactCells{s}, options.w);
+  if (options.drift_credit)
+    return std::min(drift_bound(ExactCells{r}, CompactCells{s}, options.w),
+                    drift_transport_bound(ExactCells{r}, CompactCells{s}, options.w));
   if (s.dense() && is_dense(r))
     return dense_bound(r, s, options.w, compared_bins(bins_of(r), s.bin_count(), options), options.bin_weight);
   return merged_bound(ExactCells{r}, CompactCells{s}, options.w, compared_bins(bins_of(r), s.bin_count(), options),

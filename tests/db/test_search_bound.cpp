@@ -1,0 +1,102 @@
+// The search's upper bound on SIM (match/bound.h) is never below SIM, for
+// both presets and for options each preset leaves at its value: on random
+// MRGs paired with jittered copies (their range sums differ by drift-sized
+// amounts) and with unrelated ones, and on generated (synthetic) MRGs, with
+// the exact sums of both sides and with the entry's compact sums.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "db/preset.h"
+#include "db/search.h"
+#include "fixtures/synthetic.h"
+#include "match/bound.h"
+#include "match/match.h"
+#include "match/mrg_builder.h"
+#include "match/prepared.h"
+
+namespace topomatch {
+namespace {
+
+// Each preset's options, and with drift credit, matched adjacency and the
+// removal rule toggled, and another label rule.
+std::vector<MatchOptions> option_variants() {
+  std::vector<MatchOptions> out;
+  for (const std::string& preset : preset_names()) {
+    const MatchOptions base = preset_configuration(preset).match;
+    out.push_back(base);
+    MatchOptions o = base;
+    o.drift_credit = !o.drift_credit;
+    out.push_back(o);
+    o = base;
+    o.matched_adjacency = !o.matched_adjacency;
+    o.unpack_removed = !o.unpack_removed;
+    out.push_back(o);
+    o = base;
+    o.label_rule = base.label_rule == LabelRule::none ? LabelRule::prefer : LabelRule::none;
+    o.w = 0.3;
+    out.push_back(o);
+  }
+  return out;
+}
+
+// Random pairs of one rnum: (g, jittered g) and (g, unrelated h).
+std::vector<std::pair<Mrg, Mrg>> random_pairs(std::size_t count) {
+  std::vector<std::pair<Mrg, Mrg>> pairs;
+  for (std::uint64_t seed = 0; pairs.size() < count; ++seed) {
+    std::mt19937_64 rng(seed * 131 + 5);
+    testing::RandomMrgOptions ro;
+    ro.rnum = 2 + static_cast<std::uint32_t>(rng() % 5);
+    ro.steps = 2 + static_cast<std::uint32_t>(rng() % 40);
+    ro.loop_probability = (rng() % 3) * 0.1;
+    ro.components = 1 + static_cast<std::uint32_t>(rng() % 4 == 0);
+    const testing::FineGraph g = testing::random_fine_graph(seed, ro);
+    testing::FineGraph jittered = g;
+    std::normal_distribution<double> normal(0, 0.1 + 0.2 * double(rng() % 3));
+    for (auto& n : jittered.nodes) n.a *= std::exp(normal(rng)), n.l *= std::exp(normal(rng));
+    const Mrg r = testing::build_mrg_from_fine(g).mrg;
+    pairs.emplace_back(r, testing::build_mrg_from_fine(jittered).mrg);
+    pairs.emplace_back(r, testing::random_mrg(seed + 100000, ro));
+  }
+  return pairs;
+}
+
+void expect_bounded(const Mrg& r, const Mrg& s, const std::vector<MatchOptions>& variants, MatchScratch& scratch,
+                    const std::string& label) {
+  const PreparedMrg pr(r), ps(s);
+  const RangeSums sr = range_sums(pr), ss = range_sums(ps);
+  const CompactRangeSums compact(ss);
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const double sim = similarity(pr, ps, variants[v], scratch);
+    const double exact = similarity_upper_bound(sr, ss, variants[v]);
+    ASSERT_GE(exact + 1e-12, sim) << label << ", options variant " << v;
+    ASSERT_GE(similarity_upper_bound(sr, compact, variants[v]) + 1e-12, exact) << label << ", options variant " << v;
+    // Either argument order bounds the same SIM.
+    ASSERT_GE(similarity_upper_bound(ss, sr, variants[v]) + 1e-12, sim) << label << ", options variant " << v;
+  }
+}
+
+TEST(SearchBound, AtLeastSimOnRandomPairs) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  const auto pairs = random_pairs(1200);
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    expect_bounded(pairs[p].first, pairs[p].second, variants, scratch, "random pair " + std::to_string(p));
+}
+
+TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  std::vector<Mrg> mrgs;
+  for (std::uint64_t i = 0; i < 60; ++i) mrgs.push_back(synthetic_mrg(i));
+  for (std::size_t i = 0; i < mrgs.size(); ++i)
+    for (std::size_t j = i + 1; j < mrgs.size(); j += 3)
+      expect_bounded(mrgs[i], mrgs[j], variants, scratch, "s" + std::to_string(i) + " vs s" + std::to_string(j));
+}
+
+}  // namespace
+}  // namespace topomatch
