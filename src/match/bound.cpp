@@ -175,35 +175,46 @@ double band_transport(double* x, double* y, std::size_t n) {
   return total;
 }
 
-// The a (term 0) or l (term 1) sums of `cells` indexed by cell key (0 where none).
+// Component k of `cells` (0: a, 1: l, 2 + b: area bin b) indexed by cell
+// key (0 where there is no cell).
 template <class C>
-void by_key(const C& cells, int term, std::vector<double>& out) {
-  for (std::size_t c = 0; c < cells.size(); ++c) out[cells.key(c)] = term == 0 ? cells.a(c) : cells.l(c);
+void by_key(const C& cells, std::uint32_t k, std::vector<double>& out) {
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    out[cells.key(c)] = k == 0 ? cells.a(c) : k == 1 ? cells.l(c) : cells.bin(c, k - 2);
 }
 
 // A bound under the drift credit, at most drift_bound's: what the matcher
-// counts at one level for one term (a, l) is a transport between the two
-// MRGs' range sums, each amount counted once: matched within one (level,
-// range), or credited across one boundary between ranges r and r + 1 (the
-// credit uses residual excesses, so no amount is counted twice). Its largest
-// total is band_transport per level. Area bins, as in drift_bound, need no
-// term of their own. O(cells of R + cells of S).
+// counts at one level of one component (a, l, each compared area bin) is a
+// transport between the two MRGs' range sums, each amount counted once:
+// matched within one (level, range), or credited across one boundary between
+// ranges r and r + 1 (the credit uses residual excesses, so no amount is
+// counted twice). Its largest total is band_transport per level; the
+// components are weighted as sim weighs them (w, and bin_weight between bins
+// and areas when `bins` bins are compared). O((2 + bins) x cells).
 template <class R, class S>
-double drift_transport_bound(const R& r, const S& s, double w) {
+double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bins, double bin_weight) {
   thread_local std::vector<double> x, y;
   const std::uint32_t keys = std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
-  double bound = 0;
-  for (int term = 0; term < 2; ++term) {
+  std::array<double, 2> totals{};  // a, l
+  double binned = 0;
+  for (std::uint32_t k = 0; k < 2 + bins; ++k) {
     x.assign(keys, 0.0);
     y.assign(keys, 0.0);
-    by_key(r, term, x);
-    by_key(s, term, y);
+    by_key(r, k, x);
+    by_key(s, k, y);
     double sum = 0;
     for (std::uint32_t first = 0, n = 1; first < keys; first += n, n *= 2)
       sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first));
-    bound += (term == 0 ? w : 1 - w) * sum;
+    (k < 2 ? totals[k] : binned) += sum;
   }
-  return bound;
+  const double area = bins > 0 ? bin_weight * binned + (1 - bin_weight) * totals[0] : totals[0];
+  return w * area + (1 - w) * totals[1];
+}
+
+// The drift credit's bound: the smaller of the two.
+template <class R, class S>
+double drift_credit_bound(const R& r, const S& s, const MatchOptions& o, std::uint32_t bins) {
+  return std::min(drift_bound(r, s, o.w), drift_transport_bound(r, s, o.w, bins, o.bin_weight));
 }
 
 }  // namespace
@@ -321,16 +332,15 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
 
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options) {
   if (options.drift_credit)
-    return std::min(drift_bound(ExactCells{r}, ExactCells{s}, options.w),
-                    drift_transport_bound(ExactCells{r}, ExactCells{s}, options.w));
+    return drift_credit_bound(ExactCells{r}, ExactCells{s}, options, compared_bins(bins_of(r), bins_of(s), options));
   return merged_bound(ExactCells{r}, ExactCells{s}, options.w, compared_bins(bins_of(r), bins_of(s), options),
                       options.bin_weight);
 }
 
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options) {
   if (options.drift_credit)
-    return std::min(drift_bound(ExactCells{r}, CompactCells{s}, options.w),
-                    drift_transport_bound(ExactCells{r}, CompactCells{s}, options.w));
+    return drift_credit_bound(ExactCells{r}, CompactCells{s}, options,
+                              compared_bins(bins_of(r), s.bin_count(), options));
   if (s.dense() && is_dense(r))
     return dense_bound(r, s, options.w, compared_bins(bins_of(r), s.bin_count(), options), options.bin_weight);
   return merged_bound(ExactCells{r}, CompactCells{s}, options.w, compared_bins(bins_of(r), s.bin_count(), options),

@@ -93,10 +93,15 @@ private:
 /// ranges of S).
 /// With options.drift_credit, attribute of R in (level, range) can also be
 /// matched to S's in the adjacent ranges of that level (the credit crosses one
-/// range boundary), so per level and per term (a, l) the bound is the smaller
-/// of the sum over ranges of min(R_r, S_{r-1} + S_r + S_{r+1}) and the same
-/// with R and S exchanged (area bins are covered: per cell their minima sum to
-/// at most the areas'). O((ranges of R + ranges of S) log).
+/// range boundary, and counts each amount once), so per level and per
+/// component (a, l, each compared area bin) what SIM counts is a transport
+/// between the range sums of R and S along the ranges, each R_r meeting
+/// S_{r-1}, S_r and S_{r+1}. The bound is the smaller of (1) the largest such
+/// transport, found exactly by a greedy, with the components weighted as sim
+/// weighs them, and (2) per level and term (a, l) the smaller of the sum over
+/// ranges of min(R_r, S_{r-1} + S_r + S_{r+1}) and the same with R and S
+/// exchanged (area bins covered: per cell their minima sum to at most the
+/// areas'). O((2 + bins) x (ranges of R + ranges of S)).
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options);
 /// The same with the entry's sums compact (rounded up: the bound only grows).
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options);

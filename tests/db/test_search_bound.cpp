@@ -44,6 +44,29 @@ std::vector<MatchOptions> option_variants() {
   return out;
 }
 
+// `mrg` with `count` area bins per node: each finest node's a split by
+// weights drawn from `seed` (blended with `base_seed`'s by `mix`, so that a
+// pair can have similar bins), coarser nodes the sums of their children's.
+Mrg with_bins(Mrg mrg, std::uint32_t count, std::uint64_t base_seed, std::uint64_t seed, double mix) {
+  std::mt19937_64 base(base_seed), own(seed);
+  std::uniform_real_distribution<double> unit(0.05, 1.0);
+  const std::size_t n = mrg.nodes.size();
+  mrg.params.area_bins = count;
+  mrg.area_bins.assign(n * count, 0.0);
+  const std::uint32_t finest = mrg.params.rnum - 1;
+  for (std::size_t i = mrg.level_offsets[finest]; i < n; ++i) {
+    std::vector<double> weights(count);
+    double total = 0;
+    for (double& x : weights) total += x = (1 - mix) * unit(base) + mix * unit(own);
+    for (std::uint32_t b = 0; b < count; ++b) mrg.area_bins[i * count + b] = mrg.nodes[i].attr.a * weights[b] / total;
+  }
+  for (std::uint32_t level = finest; level > 0; --level)
+    for (std::size_t i = mrg.level_offsets[level]; i < mrg.level_offsets[level + 1]; ++i)
+      for (std::uint32_t b = 0; b < count; ++b)
+        mrg.area_bins[mrg.nodes[i].parent.index() * count + b] += mrg.area_bins[i * count + b];
+  return mrg;
+}
+
 // Random pairs of one rnum: (g, jittered g) and (g, unrelated h).
 std::vector<std::pair<Mrg, Mrg>> random_pairs(std::size_t count) {
   std::vector<std::pair<Mrg, Mrg>> pairs;
@@ -86,6 +109,18 @@ TEST(SearchBound, AtLeastSimOnRandomPairs) {
   const auto pairs = random_pairs(1200);
   for (std::size_t p = 0; p < pairs.size(); ++p)
     expect_bounded(pairs[p].first, pairs[p].second, variants, scratch, "random pair " + std::to_string(p));
+}
+
+TEST(SearchBound, AtLeastSimOnRandomPairsWithAreaBins) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  const auto pairs = random_pairs(600);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::uint32_t bins = 2 + static_cast<std::uint32_t>(p % 6);
+    const Mrg r = with_bins(pairs[p].first, bins, p, p + 7, 0.0);
+    const Mrg s = with_bins(pairs[p].second, bins, p, p + 9, p % 3 == 0 ? 1.0 : 0.3);
+    expect_bounded(r, s, variants, scratch, "random pair with bins " + std::to_string(p));
+  }
 }
 
 TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
