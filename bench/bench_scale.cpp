@@ -4,9 +4,10 @@
 // entry (Entry::memory and the process's RSS growth), build time, search
 // latency p50/p99 over the queries (k = 10, exact), comparisons per query.
 //
-//   bench_scale [--distinct D] [--queries Q] [N...]   (default 1000 10000 100000,
-//                               40 queries; with D,
-//                               entries beyond the first D are copies of them)
+//   bench_scale [--distinct D] [--queries Q] [--preset P] [N...]   (default 1000
+//                               10000 100000, 40 queries, the paper preset's
+//                               matching options; with D, entries beyond the
+//                               first D are copies of them)
 //   bench_scale --db FILE N [D] writes a database of N synthetic models (D
 //                               distinct MRGs, default N) with its search index,
 //                               then times loading its entries, with and
@@ -27,6 +28,7 @@
 #include "common/timer.h"
 #include "db/database.h"
 #include "db/entries.h"
+#include "db/preset.h"
 #include "db/search.h"
 #include "fixtures/synthetic.h"
 #include "reeb/mrg_io.h"
@@ -42,7 +44,7 @@ double rss_bytes() {
   return resident * double(::sysconf(_SC_PAGESIZE));
 }
 
-void run(std::size_t n, std::size_t distinct, std::size_t queries) {
+void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOptions& match) {
   const double rss_before = rss_bytes();
   Stopwatch watch;
   std::vector<Entry> entries(n);
@@ -73,7 +75,9 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries) {
     query.mrg.emplace(synthetic_mrg(std::max(n, distinct) + q));  // not in the collection
     query.sums = range_sums(*query.mrg);
     Stopwatch t;
-    exact[q] = search(query, entries, Descriptor::mrg);
+    SearchOptions options;
+    options.match = match;
+    exact[q] = search(query, entries, Descriptor::mrg, options);
     ms.push_back(t.lap());
     comparisons += double(exact[q].comparisons);
   }
@@ -90,6 +94,7 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries) {
     std::vector<double> approx_ms;
     double found = 0, wanted = 0;
     SearchOptions options;
+    options.match = match;
     options.max_comparisons = budget;
     for (std::size_t q = 0; q < queries; ++q) {
       Stopwatch t;
@@ -154,12 +159,15 @@ int main(int argc, char** argv) {
   }
   std::vector<std::size_t> sizes;
   std::size_t distinct = std::size_t(-1), queries = 40;
+  std::string preset = "paper";
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--distinct" && i + 1 < argc) distinct = std::stoul(argv[++i]);
     else if (std::string(argv[i]) == "--queries" && i + 1 < argc) queries = std::stoul(argv[++i]);
+    else if (std::string(argv[i]) == "--preset" && i + 1 < argc) preset = argv[++i];
     else sizes.push_back(std::stoul(argv[i]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 100000};
-  for (std::size_t n : sizes) run(n, distinct, queries);
+  std::printf("matching options of the %s preset\n", preset.c_str());
+  for (std::size_t n : sizes) run(n, distinct, queries, preset_configuration(preset).match);
   return 0;
 }

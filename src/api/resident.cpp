@@ -62,7 +62,10 @@ std::shared_ptr<const ResidentDatabase> open_resident_database(const std::filesy
   auto out = std::make_shared<ResidentDatabase>();
   std::map<std::string, ModelSummary> by_path;
   {
-    Database db = Database::open(path);
+    // The b-trees a search reads whole are checked at open; the MRGs carry
+    // their CRC32 and SQLite reports any damaged page the rest of the read
+    // meets, so the whole-file check (seconds at 100,000 models) is not repeated here.
+    Database db = Database::open(path, OpenCheck::search_index);
     out->path = path;
     out->params = db.params();
     out->descriptor = descriptor;

@@ -641,9 +641,11 @@ std::vector<ModelRecord> Database::searchable(Descriptor descriptor, bool with_p
   }
   if (own) c.exec("COMMIT", "reading the models");
   if (missing) *missing = lacking;
-  std::sort(out.begin(), out.end(), [](const ModelRecord& x, const ModelRecord& y) {
+  // The indexed rows come sorted; only rows without an index need the sort.
+  const auto by_name = [](const ModelRecord& x, const ModelRecord& y) {
     return x.name != y.name ? x.name < y.name : x.path < y.path;
-  });
+  };
+  if (!std::is_sorted(out.begin(), out.end(), by_name)) std::sort(out.begin(), out.end(), by_name);
   return out;
 }
 

@@ -44,8 +44,10 @@ void add_search_index(ModelRecord& record, const Mrg& mrg) {
   record.search_mrg = with_crc({packed.bytes().begin(), packed.bytes().end()});
 }
 
-PackedMrg packed_mrg_of_blob(std::span<const std::byte> blob, const std::string& what) {
-  return PackedMrg::from_bytes(checked_payload(blob, what, "the packed MRG of the search index"), what);
+PackedMrg packed_mrg_of_blob(std::vector<std::byte>&& blob, const std::string& what) {
+  const std::size_t payload = checked_payload(blob, what, "the packed MRG of the search index").size();
+  blob.resize(payload);
+  return PackedMrg::from_bytes(std::move(blob), what);
 }
 
 Entry entry_of_row(ModelRecord&& row, const DatabaseParams& params, const std::string& what) {
@@ -54,7 +56,7 @@ Entry entry_of_row(ModelRecord&& row, const DatabaseParams& params, const std::s
     e.sums = CompactRangeSums::from_bytes(checked_payload(row.search_sums, what, "the range sums of the search index"),
                                           what);
     if (!row.search_mrg.empty()) {
-      e.mrg = packed_mrg_of_blob(row.search_mrg, what);
+      e.mrg = packed_mrg_of_blob(std::move(row.search_mrg), what);
       if (e.mrg.rnum() != params.mrg.rnum || e.sums.bin_count() != params.mrg.area_bins)
         throw InputError(what + ": search index built with other MRG parameters than the database's");
     }
@@ -92,9 +94,9 @@ PackedMrg Database::fetch_packed_mrg(const Entry& entry) const {
   if (!entry.mrg.empty()) return entry.mrg;
   const std::string what = fmt::format("{}: model '{}' ({})", path_.string(), entry.name, entry.path);
   try {
-    const std::vector<std::byte> blob = stored_packed_mrg(entry.path);
+    std::vector<std::byte> blob = stored_packed_mrg(entry.path);
     if (blob.empty()) throw InputError(what + ": the packed MRG of the search index is missing");
-    PackedMrg packed = packed_mrg_of_blob(blob, what);
+    PackedMrg packed = packed_mrg_of_blob(std::move(blob), what);
     if (packed.rnum() != params_.mrg.rnum)
       throw InputError(what + ": search index built with other MRG parameters than the database's");
     return packed;

@@ -26,6 +26,7 @@ void add_search_index(ModelRecord& record, const Mrg& mrg);
 Entry entry_of_row(ModelRecord&& row, const DatabaseParams& params, const std::string& what);
 
 /// A stored search_mrg blob read back (CRC32 checked). Throws InputError naming `what`.
-PackedMrg packed_mrg_of_blob(std::span<const std::byte> blob, const std::string& what);
+/// The blob is taken (its payload becomes the PackedMrg's bytes, no copy).
+PackedMrg packed_mrg_of_blob(std::vector<std::byte>&& blob, const std::string& what);
 
 }  // namespace topomatch

@@ -245,13 +245,17 @@ PackedMrg PackedMrg::pack(const Mrg& mrg, const std::string& what) {
 }
 
 PackedMrg PackedMrg::from_bytes(std::span<const std::byte> bytes, const std::string& what) {
+  return from_bytes(std::vector<std::byte>(bytes.begin(), bytes.end()), what);
+}
+
+PackedMrg PackedMrg::from_bytes(std::vector<std::byte>&& bytes, const std::string& what) {
   Reader r(bytes, what);
   if (const std::uint8_t v = r.u8(); v != k_version) r.fail(fmt::format("version {} (this topomatch reads {})", v, 1));
   if (const std::uint8_t rnum = r.u8(); rnum < 1 || rnum > max_rnum)
     r.fail(fmt::format("rnum {} outside [1, {}]", rnum, max_rnum));
   if (const std::uint8_t nb = r.u8(); nb > max_area_bins) r.fail(fmt::format("{} area bins", nb));
   PackedMrg p;
-  p.bytes_.assign(bytes.begin(), bytes.end());
+  p.bytes_ = std::move(bytes);
   return p;
 }
 

@@ -33,6 +33,9 @@ public:
   /// Takes bytes written by bytes() (e.g. stored in a database). Checks the
   /// header only; unpack() checks the rest. Throws InputError naming `what`.
   static PackedMrg from_bytes(std::span<const std::byte> bytes, const std::string& what);
+  /// The same, keeping `bytes` itself (no copy: a database load reads a
+  /// hundred thousand of them).
+  static PackedMrg from_bytes(std::vector<std::byte>&& bytes, const std::string& what);
 
   bool empty() const { return bytes_.empty(); }
   /// rnum of the packed MRG (0 when empty).
