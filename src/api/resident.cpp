@@ -79,7 +79,10 @@ std::shared_ptr<const ResidentDatabase> open_resident_database(std::span<const s
   auto out = std::make_shared<ResidentDatabase>();
   std::map<std::string, ModelSummary> by_path;
   {
-    const DatabaseSet dbs = DatabaseSet::open(paths);
+    // The b-trees a search reads whole are checked at open; the MRGs carry
+    // their CRC32 and SQLite reports any damaged page the rest of the read
+    // meets, so the whole-file check (seconds at 100,000 models) is not repeated here.
+    const DatabaseSet dbs = DatabaseSet::open(paths, OpenCheck::search_index);
     out->paths.assign(paths.begin(), paths.end());
     out->params = dbs.params();
     out->descriptor = descriptor;

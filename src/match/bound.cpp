@@ -20,10 +20,28 @@ constexpr double k_steps = 65535.0;
 
 std::uint32_t cell_key(std::uint32_t level, std::uint32_t range) { return (1u << level) - 1 + range; }
 
-// Views of one cell of either kind of sums.
+// Views of one cell of either kind of sums. find(key): the cell of that key,
+// or size() when there is none; O(1) when the cells are dense (cell c has key
+// c, as on a connected surface), else a binary search.
+template <class Cells>
+std::size_t find_cell(const Cells& cells, bool dense, std::uint32_t key) {
+  if (dense) return key < cells.size() ? key : cells.size();
+  std::size_t lo = 0, hi = cells.size();
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (cells.key(mid) < key) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < cells.size() && cells.key(lo) == key ? lo : cells.size();
+}
+
+bool is_dense(const RangeSums& r);
+
 struct ExactCells {
   const RangeSums& s;
+  bool dense = is_dense(s);
   std::size_t size() const { return s.size(); }
+  std::size_t find(std::uint32_t key) const { return find_cell(*this, dense, key); }
   std::uint32_t key(std::size_t c) const { return cell_key(s[c].level, s[c].range); }
   double a(std::size_t c) const { return s[c].a; }
   double l(std::size_t c) const { return s[c].l; }
@@ -32,6 +50,7 @@ struct ExactCells {
 struct CompactCells {
   const CompactRangeSums& s;
   std::size_t size() const { return s.cell_count(); }
+  std::size_t find(std::uint32_t key) const { return find_cell(*this, s.dense(), key); }
   std::uint32_t key(std::size_t c) const { return s.key(c); }
   double a(std::size_t c) const { return s.a(c); }
   double l(std::size_t c) const { return s.l(c); }
@@ -103,14 +122,9 @@ std::uint32_t bins_of(const RangeSums& s) { return s.empty() ? 0 : static_cast<s
 // key), 0 if it has none.
 template <class C>
 double cell_term(const C& cells, std::uint32_t key, int term) {
-  std::size_t lo = 0, hi = cells.size();
-  while (lo < hi) {
-    const std::size_t mid = lo + (hi - lo) / 2;
-    if (cells.key(mid) < key) lo = mid + 1;
-    else hi = mid;
-  }
-  if (lo == cells.size() || cells.key(lo) != key) return 0;
-  return term == 0 ? cells.a(lo) : cells.l(lo);
+  const std::size_t c = cells.find(key);
+  if (c == cells.size()) return 0;
+  return term == 0 ? cells.a(c) : cells.l(c);
 }
 
 // Per level: the sum over the cells x of `from` of min(x, the window of `to`
@@ -141,6 +155,66 @@ double drift_bound(const R& r, const S& s, double w) {
   for (std::uint32_t level = 0; level < max_rnum; ++level)
     bound += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
   return bound;
+}
+
+// The largest total that x (one side's amounts per range of one level, n
+// ranges) can meet of y when the amount of range i may meet y's in ranges
+// i - 1, i and i + 1, each amount at most once: a transport on a band. The
+// greedy that gives each x[i] to the leftmost y it reaches is optimal here
+// (every y[d] is reachable only from x[d - 1 .. d + 1], so a y left for later
+// can only serve fewer amounts). Consumes x and y.
+double band_transport(double* x, double* y, std::size_t n) {
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = i == 0 ? 0 : i - 1; d <= i + 1 && d < n && x[i] > 0; ++d) {
+      const double m = std::min(x[i], y[d]);
+      x[i] -= m;
+      y[d] -= m;
+      total += m;
+    }
+  return total;
+}
+
+// Component k of `cells` (0: a, 1: l, 2 + b: area bin b) indexed by cell
+// key (0 where there is no cell).
+template <class C>
+void by_key(const C& cells, std::uint32_t k, std::vector<double>& out) {
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    out[cells.key(c)] = k == 0 ? cells.a(c) : k == 1 ? cells.l(c) : cells.bin(c, k - 2);
+}
+
+// A bound under the drift credit, at most drift_bound's: what the matcher
+// counts at one level of one component (a, l, each compared area bin) is a
+// transport between the two MRGs' range sums, each amount counted once:
+// matched within one (level, range), or credited across one boundary between
+// ranges r and r + 1 (the credit uses residual excesses, so no amount is
+// counted twice). Its largest total is band_transport per level; the
+// components are weighted as sim weighs them (w, and bin_weight between bins
+// and areas when `bins` bins are compared). O((2 + bins) x cells).
+template <class R, class S>
+double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bins, double bin_weight) {
+  thread_local std::vector<double> x, y;
+  const std::uint32_t keys = std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
+  std::array<double, 2> totals{};  // a, l
+  double binned = 0;
+  for (std::uint32_t k = 0; k < 2 + bins; ++k) {
+    x.assign(keys, 0.0);
+    y.assign(keys, 0.0);
+    by_key(r, k, x);
+    by_key(s, k, y);
+    double sum = 0;
+    for (std::uint32_t first = 0, n = 1; first < keys; first += n, n *= 2)
+      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first));
+    (k < 2 ? totals[k] : binned) += sum;
+  }
+  const double area = bins > 0 ? bin_weight * binned + (1 - bin_weight) * totals[0] : totals[0];
+  return w * area + (1 - w) * totals[1];
+}
+
+// The drift credit's bound: the smaller of the two.
+template <class R, class S>
+double drift_credit_bound(const R& r, const S& s, const MatchOptions& o, std::uint32_t bins) {
+  return std::min(drift_bound(r, s, o.w), drift_transport_bound(r, s, o.w, bins, o.bin_weight));
 }
 
 }  // namespace
@@ -257,13 +331,16 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
 }
 
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options) {
-  if (options.drift_credit) return drift_bound(ExactCells{r}, ExactCells{s}, options.w);
+  if (options.drift_credit)
+    return drift_credit_bound(ExactCells{r}, ExactCells{s}, options, compared_bins(bins_of(r), bins_of(s), options));
   return merged_bound(ExactCells{r}, ExactCells{s}, options.w, compared_bins(bins_of(r), bins_of(s), options),
                       options.bin_weight);
 }
 
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options) {
-  if (options.drift_credit) return drift_bound(ExactCells{r}, CompactCells{s}, options.w);
+  if (options.drift_credit)
+    return drift_credit_bound(ExactCells{r}, CompactCells{s}, options,
+                              compared_bins(bins_of(r), s.bin_count(), options));
   if (s.dense() && is_dense(r))
     return dense_bound(r, s, options.w, compared_bins(bins_of(r), s.bin_count(), options), options.bin_weight);
   return merged_bound(ExactCells{r}, CompactCells{s}, options.w, compared_bins(bins_of(r), s.bin_count(), options),

@@ -33,6 +33,9 @@ public:
   /// Takes bytes written by bytes() (e.g. stored in a database). Checks the
   /// header only; unpack() checks the rest. Throws InputError naming `what`.
   static PackedMrg from_bytes(std::span<const std::byte> bytes, const std::string& what);
+  /// The same, keeping `bytes` itself (no copy: a database load reads a
+  /// hundred thousand of them).
+  static PackedMrg from_bytes(std::vector<std::byte>&& bytes, const std::string& what);
 
   bool empty() const { return bytes_.empty(); }
   /// rnum of the packed MRG (0 when empty).
@@ -49,6 +52,9 @@ public:
   /// PreparedMrg(unpack()): the same matcher view as PreparedMrg of the
   /// packed MRG. Same throws.
   PreparedMrg prepare(const std::string& what = "MRG") const;
+  /// The same into `out`, reusing its buffers (PreparedMrg::assign): what a
+  /// search does for each candidate it compares. Same throws.
+  void prepare(PreparedMrg& out, const std::string& what = "MRG") const;
 
 private:
   std::vector<std::byte> bytes_;
