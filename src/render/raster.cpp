@@ -6,9 +6,10 @@
 #include <mutex>
 
 #include "common/error.h"
+#include "common/sanitizers.h"
 #include "render/osmesa.h"
 
-#if defined(__SANITIZE_ADDRESS__)
+#if TOPOMATCH_ASAN
 // Mesa and fontconfig (under cairo) keep a few kilobytes of process-wide state
 // for good; LeakSanitizer would report it at exit of every program that draws.
 extern "C" __attribute__((used, visibility("default"))) const char* __lsan_default_suppressions() {

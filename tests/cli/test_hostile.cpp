@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/cli_run.h"
+#include "common/sanitizers.h"
 #include "mesh/generate.h"
 #include "mesh/io.h"
 #include "testing/testing.h"
@@ -30,7 +31,7 @@ using testing::read_file;
 // Address space for one run: 1.5 GB, far below what the defects took
 // (3.1 GB, 6.4 GB) and above what any case needs when handled. Sanitizer
 // builds reserve terabytes of shadow memory, so they run without the limit.
-#if defined(__SANITIZE_ADDRESS__)
+#if TOPOMATCH_ASAN
 constexpr const char* kLimit = "";
 #else
 constexpr const char* kLimit = "ulimit -v 1500000; ";

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "common/sanitizers.h"
 #include "match/match.h"
 #include "match/reference.h"
 #include "reeb/mrg_io.h"
@@ -22,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if TOPOMATCH_ASAN || TOPOMATCH_TSAN
 constexpr std::uint32_t class_step = 4;  // 5 of the 20 classes
 #else
 constexpr std::uint32_t class_step = 1;
