@@ -25,13 +25,13 @@ FAST_FLAGS = ["--rnum", "5", "--d2-pairs", str(1 << 14)]
 
 
 def rows(db):
-    """Every row of the database's tables, without build_ms and row ids, in path order."""
+    """Every row of the database's tables, without the times (build_ms, indexed_at) and row ids, in path order."""
     con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
     try:
         out = {}
         for table in ("models", "search_sums", "search_mrg"):
             cur = con.execute(f"SELECT * FROM {table} ORDER BY path")
-            keep = [i for i, d in enumerate(cur.description) if d[0] not in ("id", "build_ms")]
+            keep = [i for i, d in enumerate(cur.description) if d[0] not in ("id", "build_ms", "indexed_at")]
             out[table] = [tuple(r[i] for i in keep) for r in cur.fetchall()]
         out["params"] = con.execute("SELECT value FROM meta WHERE key = 'params'").fetchone()
         return out
