@@ -67,6 +67,7 @@ void Sha256::block(const std::uint8_t* p) {
 }
 
 void Sha256::update(std::span<const std::uint8_t> bytes) {
+  if (bytes.empty()) return;  // an empty span's data() may be null, which memcpy must not get
   length_ += bytes.size();
   std::size_t i = 0;
   if (buffered_ > 0) {

@@ -164,6 +164,7 @@ template <class T>
 bool take(std::span<const char>& in, T* out, std::size_t count) {
   const std::size_t bytes = sizeof(T) * count;
   if (in.size() < bytes) return false;
+  if (bytes == 0) return true;  // out may be an empty vector's null data(): memcpy wants valid pointers
   std::memcpy(out, in.data(), bytes);
   in = in.subspan(bytes);
   return true;
