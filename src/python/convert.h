@@ -28,6 +28,13 @@ py::object from_json(const nlohmann::json& value);
 /// keyed by the JSON names of api/json.h's configuration_from_json.
 Configuration configuration_of(const py::object& options, const py::kwargs& kwargs);
 
+/// The index options of the Python index functions: the pipeline of
+/// configuration_of(options, kwargs), descriptor "mrg" | "d2" | "both"
+/// (ValueError otherwise), d2 None or a dict of D2 options (pairs, bins,
+/// seed; InputError for others or out of range).
+IndexOptions index_options_of(const std::string& descriptor, const py::object& d2, const py::object& options,
+                              const py::kwargs& kwargs);
+
 /// (V, F) arrays as a TriMesh: V float (n, 3), F integer (m, 3) with indices
 /// in [0, n). Throws InputError ("mesh arrays: ...") otherwise.
 TriMesh mesh_of(const py::object& vertices, const py::object& faces);

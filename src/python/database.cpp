@@ -15,12 +15,7 @@ namespace fs = std::filesystem;
 
 py::dict index(const py::object& db, const py::object& paths, const std::string& descriptor, bool rebuild,
                const py::object& options, const py::kwargs& kwargs) {
-  IndexOptions o;
-  o.pipeline = configuration_of(options, kwargs).pipeline;
-  if (descriptor != "mrg" && descriptor != "d2" && descriptor != "both")
-    throw py::value_error("descriptor must be 'mrg', 'd2' or 'both'");
-  o.build_mrg = descriptor != "d2";
-  o.build_d2 = descriptor != "mrg";
+  const IndexOptions o = index_options_of(descriptor, py::none(), options, kwargs);
   std::vector<fs::path> inputs;
   if (is_path(paths)) inputs.emplace_back(path_of(paths));
   else

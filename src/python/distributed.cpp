@@ -17,12 +17,6 @@
 
 namespace topomatch::python {
 
-namespace {
-
-namespace fs = std::filesystem;
-
-// The index options of the Python index functions: settings as build_mrg,
-// descriptor "mrg" | "d2" | "both", d2 a dict of D2 options (pairs, bins, seed).
 IndexOptions index_options_of(const std::string& descriptor, const py::object& d2, const py::object& options,
                               const py::kwargs& kwargs) {
   IndexOptions o;
@@ -43,6 +37,10 @@ IndexOptions index_options_of(const std::string& descriptor, const py::object& d
   if (o.d2.bins < 1 || o.d2.bins > 1'000'000) throw InputError("d2: bins must be in [1, 1000000]");
   return o;
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 py::tuple task_tuple(const IndexTask& t) { return py::make_tuple(t.file.string(), t.stored_hash, t.damaged); }
 
