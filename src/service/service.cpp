@@ -179,6 +179,16 @@ struct Service::Impl {
   nlohmann::json class_of_json(const std::string& name) const;
   nlohmann::json request_params(const httplib::Request& req, std::optional<std::string>* upload_name,
                                 std::string* upload) const;
+  /// A search or compare request: its matching parameters and the upload, if any.
+  struct MatchCall {
+    MatchRequest request;
+    std::optional<std::string> upload_name;
+    std::string upload;
+    /// The upload's file name without folders, the query's label.
+    std::string upload_label() const { return std::filesystem::path(*upload_name).filename().string(); }
+  };
+  MatchCall match_call(const httplib::Request& req) const;
+  TriMesh upload_mesh(const MatchCall& call) const;
   const Entry& model(const api::ResidentDatabase& db, const std::string& name) const;
   std::shared_ptr<const std::string> thumbnail(const Entry& entry);
   void search(const httplib::Request& req, httplib::Response& res);
@@ -299,19 +309,27 @@ nlohmann::json Service::Impl::request_params(const httplib::Request& req, std::o
   return params;
 }
 
+Service::Impl::MatchCall Service::Impl::match_call(const httplib::Request& req) const {
+  MatchCall call;
+  call.request = parse_match_request(request_params(req, &call.upload_name, &call.upload), options.limits);
+  return call;
+}
+
+TriMesh Service::Impl::upload_mesh(const MatchCall& call) const {
+  return parse_upload(std::as_bytes(std::span(call.upload)), *call.upload_name, options.limits);
+}
+
 void Service::Impl::search(const httplib::Request& req, httplib::Response& res) {
   Stopwatch watch;
-  std::optional<std::string> upload_name;
-  std::string upload;
-  const nlohmann::json params = request_params(req, &upload_name, &upload);
-  const MatchRequest r = parse_match_request(params, options.limits);
+  const MatchCall call = match_call(req);
+  const MatchRequest& r = call.request;
   const std::shared_ptr<const api::ResidentDatabase> db = current();
   api::ResidentSearch s;
   std::string query;
-  if (upload_name) {
+  if (call.upload_name) {
     if (!r.model.empty()) throw RequestError(400, "give either a model or an upload, not both");
-    const TriMesh mesh = parse_upload(std::as_bytes(std::span(upload)), *upload_name, options.limits);
-    query = std::filesystem::path(*upload_name).filename().string();
+    const TriMesh mesh = upload_mesh(call);
+    query = call.upload_label();
     s = api::search_resident(db, mesh, query, r.search);
   } else {
     if (r.model.empty()) throw RequestError(400, "a search needs a model name (model=NAME) or an uploaded mesh");
@@ -329,19 +347,17 @@ void Service::Impl::search(const httplib::Request& req, httplib::Response& res) 
 
 void Service::Impl::compare(const httplib::Request& req, httplib::Response& res) {
   Stopwatch watch;
-  std::optional<std::string> upload_name;
-  std::string upload;
-  const nlohmann::json params = request_params(req, &upload_name, &upload);
-  const MatchRequest r = parse_match_request(params, options.limits);
+  const MatchCall call = match_call(req);
+  const MatchRequest& r = call.request;
   const std::shared_ptr<const api::ResidentDatabase> db = current();
   if (r.b.empty()) throw RequestError(400, "a compare needs b=NAME (and a=NAME or an uploaded mesh)");
   api::CompareSide b{r.b, &model(*db, r.b), nullptr};
   api::CompareSide a;
   std::optional<TriMesh> mesh;
-  if (upload_name) {
+  if (call.upload_name) {
     if (!r.a.empty()) throw RequestError(400, "give either a=NAME or an upload, not both");
-    mesh = parse_upload(std::as_bytes(std::span(upload)), *upload_name, options.limits);
-    a = {std::filesystem::path(*upload_name).filename().string(), nullptr, &*mesh};
+    mesh = upload_mesh(call);
+    a = {call.upload_label(), nullptr, &*mesh};
   } else {
     if (r.a.empty()) throw RequestError(400, "a compare needs a=NAME or an uploaded mesh");
     a = {r.a, &model(*db, r.a), nullptr};
