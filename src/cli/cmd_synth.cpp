@@ -29,9 +29,9 @@ void add_synth_command(CLI::App& app, Registry& registry) {
   cmd->add_option("--detail", args->options.detail, "Tessellation detail factor")
       ->check(in_range(0.5, 4.0))
       ->capture_default_str();
-  CLI::Option* articulated =
-      cmd->add_flag("--articulated", args->articulated,
-                    "Posed skeletal figures (8 characters) instead, plus correspondence.tsv (docs/articulated.md)");
+  CLI::Option* articulated = cmd->add_flag(
+      "--articulated", args->articulated,
+      "Posed skeletal figures (8 or 17 characters) instead, plus correspondence.tsv (docs/articulated.md)");
   cmd->add_option("--poses", args->articulated_options.poses_per_class, "Poses per character (with --articulated)")
       ->check(in_range(1u, 1000u))
       ->needs(articulated)
@@ -39,6 +39,32 @@ void add_synth_command(CLI::App& app, Registry& registry) {
   cmd->add_option("--tessellations", args->articulated_options.tessellations,
                   "Rest meshes per character at different resolutions (with --articulated)")
       ->check(in_range(1u, 4u))
+      ->needs(articulated)
+      ->capture_default_str();
+  cmd->add_option("--characters", args->articulated_options.characters,
+                  "basic (the first 8), all (17: also bipeds, quadrupeds, a centaur and a hand that share a "
+                  "topology with them), or names separated by commas (with --articulated)")
+      ->needs(articulated)
+      ->capture_default_str();
+  cmd->add_option("--holes", args->articulated_options.holes,
+                  "Small holes per posed figure: triangles removed, vertex ids kept (with --articulated)")
+      ->check(in_range(0u, 50u))
+      ->needs(articulated)
+      ->capture_default_str();
+  cmd->add_option("--hole-size", args->articulated_options.hole_size,
+                  "Largest share of the surface area one hole removes; each draws from [size/4, size] (with "
+                  "--articulated)")
+      ->check(in_range(0.0005, 0.05))
+      ->needs(articulated)
+      ->capture_default_str();
+  cmd->add_option("--pose-scale", args->articulated_options.pose_scale,
+                  "Multiplies every joint's limits: larger poses (with --articulated)")
+      ->check(in_range(0.25, 2.0))
+      ->needs(articulated)
+      ->capture_default_str();
+  cmd->add_option("--noise", args->articulated_options.noise,
+                  "Gaussian vertex noise, sigma as a share of the mean edge length (with --articulated)")
+      ->check(in_range(0.0, 0.5))
       ->needs(articulated)
       ->capture_default_str();
   per_class->excludes(articulated);

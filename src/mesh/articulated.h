@@ -1,7 +1,7 @@
 #pragma once
 // An articulated test collection for retrieval that must survive articulation
 // (the paper's claim, section 1: the MRG of the integral of geodesic distance
-// does not change when a figure bends its joints). Eight characters are built
+// does not change when a figure bends its joints). Up to 17 characters are built
 // from skeletons; each is meshed once per tessellation in a rest pose, and
 // every pose is that rest mesh deformed by dual-quaternion skinning, so the
 // poses of one character at one tessellation share vertex ids and triangles:
@@ -26,6 +26,21 @@ struct ArticulatedOptions {
   unsigned poses_per_class = 8;  ///< 8 characters x 8 poses = 64 shapes by default, in [1, 1000]
   double detail = 1.0;           ///< scales every vertex-count target, in [0.5, 4]
   unsigned tessellations = 3;    ///< rest meshes per character at different resolutions, in [1, 4]
+  /// Which characters, one class each: "basic" (the eight of the first
+  /// collections), "all" (those and nine that share a topology with one of
+  /// them), or a comma-separated list of names (articulated_character_names()).
+  std::string characters = "basic";
+  /// Small holes punched in every posed shape, in [0, 50]: each removes a
+  /// patch of triangles (its vertices stay, unused) of hole_size / 4 to
+  /// hole_size of the surface area.
+  unsigned holes = 0;
+  double hole_size = 0.002;  ///< largest share of the area one hole removes, in [0.0005, 0.05]
+  /// Multiplies every joint's limits and swing, in [0.25, 2]; 1 gives the
+  /// poses of the first collections bit for bit.
+  double pose_scale = 1;
+  /// Gaussian noise on every vertex of every posed shape, sigma = noise x the
+  /// mean edge length of its rest mesh, in [0, 0.5].
+  double noise = 0;
 };
 
 struct ArticulatedShape {
@@ -36,8 +51,13 @@ struct ArticulatedShape {
   TriMesh mesh;
 };
 
+/// Every character, in catalogue order: biped, quadruped, octopus, starfish,
+/// hand, bird, snake, insect (the "basic" eight), then slender, heavy, child
+/// (bipeds), horse, cat, dog, bear (quadrupeds), centaur, long_hand.
+std::vector<std::string> articulated_character_names();
+
 struct ArticulatedCollection {
-  /// In order: biped, quadruped, octopus, starfish, hand, bird, snake, insect.
+  /// The chosen characters in the order given ("basic" and "all": catalogue order).
   std::vector<std::string> class_names;
   /// Grouped by class in class order, poses_per_class each, pose p using
   /// tessellation p % tessellations. Group ids are class * tessellations + tessellation.
@@ -62,9 +82,17 @@ struct ArticulatedCollection {
 /// half the thicker radius) between their capsules, and finally
 /// moves the figure rigidly (uniformly random rotation, translation in
 /// [-1, 1]^3). A shape therefore does not depend on poses_per_class, and the
-/// result does not depend on the thread count.
+/// result does not depend on the thread count. A character's poses depend on
+/// its place in the catalogue, not on which other characters are chosen, so
+/// the basic eight are the same, bit for bit, in "basic" and "all". Noise and
+/// holes come last, from a stream of each shape's own (they change no pose):
+/// holes remove triangles only (vertex ids are kept, a
+/// hole's inner vertices stay in the mesh unused), each leaving a disk-shaped
+/// hole in one connected surface; then noise moves vertices (docs/articulated.md).
 /// Throws InputError if poses_per_class is 0 or > 1000, detail is outside
-/// [0.5, 4], or tessellations is outside [1, 4].
+/// [0.5, 4], tessellations is outside [1, 4], holes > 50, hole_size outside
+/// [0.0005, 0.05], pose_scale outside [0.25, 2], noise outside [0, 0.5], or
+/// characters names an unknown character or one twice.
 ArticulatedCollection make_articulated_collection(const ArticulatedOptions& options = {});
 
 /// Writes shape i (0-based) as `<i+1>.off` in `dir` (created if needed), the

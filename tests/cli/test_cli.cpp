@@ -136,6 +136,29 @@ TEST(Cli, SynthArticulatedWritesPosesAndCorrespondence) {
   EXPECT_EQ(run("synth " + q(dir / "x") + " --articulated --per-class 2", dir).code, 2);
 }
 
+// The harder articulated collection: characters of one topology, holes and
+// noise; the holed figures go through compare (with the identity truth map of
+// one group) and index without errors.
+TEST(Cli, SynthArticulatedWithHolesGoesThroughCompareAndIndex) {
+  fs::path dir = testing::scratch_dir();
+  Result r = run("synth " + q(dir / "hard") +
+                     " --articulated --characters cat,horse --poses 2 --tessellations 1 --detail 0.5 --holes 3"
+                     " --noise 0.05",
+                 dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 posed figures of 2 characters"), std::string::npos) << r.out;
+  std::ofstream(dir / "id.map") << "# topomatch vertex map 1\nidentity\n";
+  Result c = run(
+      "compare " + q(dir / "hard" / "1.off") + " " + q(dir / "hard" / "2.off") + " --truth " + q(dir / "id.map"), dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("random same-range"), std::string::npos) << c.out;
+  Result i = run("index " + q(dir / "hard") + " --db " + q(dir / "hard.db"), dir);
+  ASSERT_EQ(i.code, 0) << i.err;
+  EXPECT_EQ(run("synth " + q(dir / "x") + " --articulated --characters unicorn", dir).code, 3);
+  EXPECT_EQ(run("synth " + q(dir / "x") + " --articulated --holes 51", dir).code, 2);
+  EXPECT_EQ(run("synth " + q(dir / "x") + " --holes 2", dir).code, 2);
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   fs::path dir = testing::scratch_dir();
   EXPECT_EQ(run("", dir).code, 2);

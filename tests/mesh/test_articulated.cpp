@@ -296,6 +296,161 @@ TEST(Articulated, SameCollectionOnOneThread) {
   }
 }
 
+// The characters of "all" that share a topology with a basic one: every
+// figure is still one closed genus-0 surface, the basic eight come first and
+// are the same bit for bit as in "basic", and a list of names picks those
+// characters with the same poses as in "all".
+TEST(Articulated, AllCharactersKeepTheBasicEightAndAreClosedSurfaces) {
+  const std::vector<std::string> names = articulated_character_names();
+  ASSERT_EQ(names.size(), 17u);
+  ArticulatedOptions o;
+  o.poses_per_class = 1;
+  o.tessellations = 1;
+  o.detail = 0.5;
+  const ArticulatedCollection basic = make_articulated_collection(o);
+  o.characters = "all";
+  const ArticulatedCollection all = make_articulated_collection(o);
+  EXPECT_EQ(all.class_names, names);
+  ASSERT_EQ(all.shapes.size(), 17u);
+  for (std::size_t i = 0; i < basic.shapes.size(); ++i) {
+    EXPECT_EQ(all.shapes[i].mesh.positions, basic.shapes[i].mesh.positions) << i;
+    EXPECT_EQ(all.shapes[i].mesh.triangles, basic.shapes[i].mesh.triangles) << i;
+  }
+  for (std::size_t i = 8; i < all.shapes.size(); ++i) {
+    const TriMesh& m = all.shapes[i].mesh;
+    EXPECT_TRUE(closed_and_oriented(m)) << names[i];
+    EXPECT_EQ(euler_characteristic(m), 2) << names[i];
+    EXPECT_EQ(connected_components(m).count, 1u) << names[i];
+    EXPECT_GT(signed_volume(m), 0) << names[i];
+    EXPECT_GE(m.vertex_count(), 1000u) << names[i];
+  }
+  o.characters = "cat,biped";
+  const ArticulatedCollection two = make_articulated_collection(o);
+  EXPECT_EQ(two.class_names, (std::vector<std::string>{"cat", "biped"}));
+  EXPECT_EQ(two.shapes[0].mesh.positions, all.shapes[12].mesh.positions);
+  EXPECT_EQ(two.shapes[1].mesh.positions, all.shapes[0].mesh.positions);
+  // Figures of one topology still differ in shape (proportions, thickness).
+  std::vector<std::vector<double>> signature;
+  for (const TriMesh& rest : all.rest_meshes) signature.push_back(radial_histogram(rest));
+  for (const auto& group : std::vector<std::vector<std::size_t>>{{0, 8, 9, 10}, {1, 11, 12, 13, 14}, {4, 16}})
+    for (std::size_t a : group)
+      for (std::size_t b : group) {
+        if (b <= a) continue;
+        double l1 = 0;
+        for (std::size_t k = 0; k < 16; ++k) l1 += std::abs(signature[a][k] - signature[b][k]);
+        EXPECT_GT(l1, 0.1) << names[a] << " " << names[b];
+      }
+}
+
+std::size_t unused_vertices(const TriMesh& m) {
+  std::vector<char> used(m.vertex_count(), 0);
+  for (const Triangle& t : m.triangles)
+    for (std::uint32_t v : t) used[v] = 1;
+  return std::size_t(std::count(used.begin(), used.end(), 0));
+}
+
+// Holes remove triangles only: vertex ids and positions stay, the triangles
+// are a subset of the rest mesh's, each hole is a small disk (the used part is
+// one connected surface with V - E + F = 2 - holes and a manifold boundary).
+// Noise moves vertices by about the requested share of an edge and changes
+// no triangle. Neither changes the pose.
+TEST(Articulated, HolesAndNoiseKeepVertexIdsAndPoses) {
+  ArticulatedOptions o;
+  o.poses_per_class = 2;
+  o.tessellations = 1;
+  o.detail = 0.6;
+  o.characters = "biped,hand,horse,long_hand";
+  const ArticulatedCollection plain = make_articulated_collection(o);
+  o.holes = 4;
+  const ArticulatedCollection holed = make_articulated_collection(o);
+  o.noise = 0.1;
+  const ArticulatedCollection rough = make_articulated_collection(o);
+  for (std::size_t i = 0; i < plain.shapes.size(); ++i) {
+    const TriMesh &p = plain.shapes[i].mesh, &h = holed.shapes[i].mesh, &r = rough.shapes[i].mesh;
+    EXPECT_EQ(h.positions, p.positions) << i;
+    const std::set<Triangle> all(p.triangles.begin(), p.triangles.end());
+    double kept_area = 0;
+    for (std::size_t t = 0; t < h.triangle_count(); ++t) {
+      EXPECT_TRUE(all.contains(h.triangles[t])) << i;
+      kept_area += triangle_area(h, t);
+    }
+    EXPECT_LT(h.triangle_count(), p.triangle_count()) << i;
+    const double removed = 1 - kept_area / surface_area(p);
+    EXPECT_GT(removed, 4 * 0.0004) << i;
+    EXPECT_LT(removed, 4 * 0.0025) << i;
+    const std::size_t unused = unused_vertices(h);
+    EXPECT_EQ(euler_characteristic(h) - long(unused), 2 - 4) << i;
+    EXPECT_EQ(connected_components(h).count, unused + 1) << i;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    for (const Triangle& t : h.triangles)
+      for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+    std::map<std::uint32_t, int> boundary;
+    for (const auto& [e, n] : edges) {
+      EXPECT_LE(n, 2) << i;
+      if (n == 1) ++boundary[e.first], ++boundary[e.second];
+    }
+    for (const auto& [v, n] : boundary) EXPECT_EQ(n, 2) << i << " vertex " << v;
+    // Noise: the same triangles as with holes only, vertices moved by sigma = 0.1 edge.
+    EXPECT_EQ(r.triangles, h.triangles) << i;
+    double moved = 0, edge = 0;
+    for (std::size_t v = 0; v < p.vertex_count(); ++v) moved += distance(r.positions[v], p.positions[v]);
+    for (const Triangle& t : p.triangles) edge += distance(p.positions[t[0]], p.positions[t[1]]);
+    moved /= double(p.vertex_count());
+    edge /= double(p.triangle_count());
+    EXPECT_GT(moved, 0.05 * edge) << i;  // mean |N(0, s^2 I3)| = 1.6 s
+    EXPECT_LT(moved, 0.4 * edge) << i;
+  }
+}
+
+// --pose-scale widens every joint's range: the figures move further from
+// their rest shape (distances between vertices change more), on the same meshes.
+TEST(Articulated, LargerPoseScaleBendsFurther) {
+  ArticulatedOptions o;
+  o.poses_per_class = 3;
+  o.tessellations = 1;
+  o.detail = 0.5;
+  const ArticulatedCollection normal = make_articulated_collection(o);
+  o.pose_scale = 1.6;
+  const ArticulatedCollection large = make_articulated_collection(o);
+  auto bend = [](const TriMesh& m, const TriMesh& rest) {  // mean change of sampled vertex distances
+    double sum = 0;
+    std::size_t pairs = 0;
+    const std::size_t n = m.vertex_count(), step = n / 30;
+    for (std::size_t a = 0; a < n; a += step)
+      for (std::size_t b = a + step; b < n; b += step, ++pairs)
+        sum += std::abs(distance(m.positions[a], m.positions[b]) - distance(rest.positions[a], rest.positions[b]));
+    return sum / double(pairs) / bounding_box_diagonal(rest);
+  };
+  double before = 0, after = 0;
+  for (std::size_t i = 0; i < normal.shapes.size(); ++i) {
+    const TriMesh& rest = normal.rest_meshes[normal.shapes[i].group.index()];
+    EXPECT_EQ(large.shapes[i].mesh.triangles, normal.shapes[i].mesh.triangles) << i;
+    before += bend(normal.shapes[i].mesh, rest);
+    after += bend(large.shapes[i].mesh, rest);
+  }
+  EXPECT_GT(after, 1.3 * before) << after / before;  // 1.7 on this collection
+}
+
+TEST(Articulated, HolesAndNoiseAreTheSameOnOneThread) {
+  ArticulatedOptions o;
+  o.poses_per_class = 2;
+  o.tessellations = 1;
+  o.detail = 0.5;
+  o.characters = "heavy,cat,centaur,long_hand";
+  o.holes = 3;
+  o.hole_size = 0.01;
+  o.noise = 0.05;
+  o.pose_scale = 1.6;
+  const ArticulatedCollection parallel = make_articulated_collection(o);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const ArticulatedCollection serial = make_articulated_collection(o);
+  ASSERT_EQ(serial.shapes.size(), parallel.shapes.size());
+  for (std::size_t i = 0; i < serial.shapes.size(); ++i) {
+    EXPECT_EQ(serial.shapes[i].mesh.positions, parallel.shapes[i].mesh.positions) << i;
+    EXPECT_EQ(serial.shapes[i].mesh.triangles, parallel.shapes[i].mesh.triangles) << i;
+  }
+}
+
 TEST(Articulated, BadOptions) {
   ArticulatedOptions o;
   o.poses_per_class = 0;
@@ -306,6 +461,23 @@ TEST(Articulated, BadOptions) {
   o.detail = 1;
   o.tessellations = 5;
   EXPECT_THROW(make_articulated_collection(o), InputError);
+  o.tessellations = 1;
+  o.holes = 51;
+  EXPECT_THROW(make_articulated_collection(o), InputError);
+  o.holes = 0;
+  o.noise = 0.6;
+  EXPECT_THROW(make_articulated_collection(o), InputError);
+  o.noise = 0;
+  o.hole_size = 0.1;
+  EXPECT_THROW(make_articulated_collection(o), InputError);
+  o.hole_size = 0.002;
+  o.pose_scale = 2.5;
+  EXPECT_THROW(make_articulated_collection(o), InputError);
+  o.pose_scale = 1;
+  for (const char* bad : {"", "cat,cat", "unicorn", "basic,cat", "cat,"}) {
+    o.characters = bad;
+    EXPECT_THROW(make_articulated_collection(o), InputError) << bad;
+  }
 }
 
 }  // namespace
