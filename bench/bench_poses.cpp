@@ -13,7 +13,7 @@
 //     to other nodes).
 // Prints figures; never a pass/fail verdict.
 //
-//   bench_poses [--seed N] [--poses N] [--preset NAME] [--cache DIR] [--list] [MATCH FLAGS]
+//   bench_poses [--seed N] [--poses N] [--preset NAME] [--rnum R] [--cache DIR] [--list] [MATCH FLAGS]
 //     MATCH FLAGS: --drift-credit --no-drift-credit --drift-reach R --unpack-removed --no-matched-adjacency --labels
 //     RULE --bin-weight B -w W
 //     --cache DIR: load/save MRGs there (<seed>-<class>-<pose>.tmrg, rest pose "r")
@@ -99,6 +99,7 @@ int main(int argc, char** argv) try {
   ao.poses_per_class = 10;
   ao.tessellations = 1;
   std::string preset(default_preset);
+  std::uint32_t rnum_flag = 0;
   fs::path cache;
   bool list = false;
   std::vector<std::string> match_flags;
@@ -111,6 +112,7 @@ int main(int argc, char** argv) try {
     if (f == "--seed") ao.seed = std::stoull(next());
     else if (f == "--poses") ao.poses_per_class = static_cast<unsigned>(std::stoul(next()));
     else if (f == "--preset") preset = next();
+    else if (f == "--rnum") rnum_flag = static_cast<std::uint32_t>(std::stoul(next()));
     else if (f == "--cache") cache = next();
     else if (f == "--list") list = true;
     else
@@ -120,6 +122,7 @@ int main(int argc, char** argv) try {
   }
   Configuration cfg = preset_configuration(preset);
   cfg.pipeline.keep_parts = false;
+  if (rnum_flag != 0) cfg.pipeline.rnum = rnum_flag;
   for (std::size_t i = 0; i < match_flags.size(); ++i) {
     const std::string& f = match_flags[i];
     if (f == "--no-matched-adjacency") cfg.match.matched_adjacency = false;

@@ -35,12 +35,13 @@ Configuration preset_configuration(std::string_view name) {
   c.preset = std::string(name);
   if (name == "paper") return c;
   if (name == default_preset) {
+    c.pipeline.rnum = 6;  // 32 finest ranges: measured better on both collections (docs/matching.md section 13)
     c.pipeline.area_bins = 7;
     c.match.bin_weight = 0.5;
     c.match.matched_adjacency = true;
     c.match.label_rule = LabelRule::none;
     c.match.drift_credit = true;
-    c.match.drift_reach = 1.0 / 64;  // one finest range at rnum 7 (docs/matching.md section 14)
+    c.match.drift_reach = 1.0 / 64;  // half a finest range at rnum 6 (docs/matching.md section 14)
     return c;
   }
   throw InputError(fmt::format("unknown preset '{}' (known: {})", name, fmt::join(preset_names(), ", ")));

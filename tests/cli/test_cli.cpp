@@ -39,14 +39,15 @@ TEST(Cli, InfoJsonHasTheDocumentedFields) {
   EXPECT_EQ(j["components"], 1);
   EXPECT_GT(j["base_vertices"].get<int>(), 50);
   EXPECT_NEAR(j["area"].get<double>(), 4 * M_PI * M_PI * 0.4, 0.02 * 4 * M_PI * M_PI * 0.4);  // polyhedral
-  ASSERT_EQ(j["levels"].size(), 7u);
+  ASSERT_EQ(j["levels"].size(), j["made_with"]["mrg"]["rnum"].get<std::size_t>());
+  EXPECT_EQ(j["made_with"]["preset"], "topomatch");
   EXPECT_EQ(j["levels"][0]["nodes"], 1);
   EXPECT_EQ(j["levels"][0]["edges"], 0);
   for (const auto& level : j["levels"]) {
     EXPECT_TRUE(level.contains("nodes"));
     EXPECT_TRUE(level.contains("edges"));
   }
-  EXPECT_EQ(j["levels"][6]["cycle_rank"], 1);  // a torus
+  EXPECT_EQ(j["levels"].back()["cycle_rank"], 1);  // a torus, at the finest level
   ASSERT_TRUE(j["time_ms"].is_object());
   for (const char* stage : {"load", "clean", "resample", "shortcut", "mu", "mrg"})
     EXPECT_TRUE(j["time_ms"].contains(stage)) << stage;

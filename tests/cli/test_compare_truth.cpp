@@ -29,7 +29,8 @@ TEST(CompareTruth, ReportsEveryLevelInTextAndJson) {
   const auto json = testing::run_topomatch("compare --json " + a + " " + a + " --truth " + q(dir / "id.map"), dir);
   ASSERT_EQ(json.code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  ASSERT_EQ(j["truth"]["levels"].size(), 7u);
+  ASSERT_EQ(j["truth"]["levels"].size(), j["made_with"]["mrg"]["rnum"].get<std::size_t>());
+  EXPECT_GE(j["truth"]["levels"].size(), 6u);
   for (const auto& level : j["truth"]["levels"]) EXPECT_NEAR(level["accuracy"].get<double>(), 1.0, 1e-12);
   EXPECT_TRUE(j.contains("made_with"));
 }

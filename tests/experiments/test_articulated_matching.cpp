@@ -60,21 +60,9 @@ TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
   }
 }
 
-// Poses of seed 11 that miss the per-level part of the criterion under the
-// default preset (their SIM is >= 0.95 and asserted), measured with
-// bench/bench_poses (docs/articulated.md, "Pose against its rest pose"): the
-// finest level of the hand's pose 6 (0.894 of 1/rnum) and of the snake's
-// pose 9 (0.895); most of the loss is attribute differences of matched pairs
-// that the drift credit cannot pair up (not between two pairs adjacent in
-// both MRGs, or moved across more than one range), the rest nodes left
-// unmatched (hand: 0.073 pair difference, 0.033 unmatched; snake: 0.091 and
-// 0.014). The drift reach does not cap the finest level and leaves them as
-// they were; a credit across more ranges would cover them but is the cascade
-// the reach prevents.
-bool known_level_shortfall(const std::string& name, unsigned pose) {
-  return (name == "hand" && pose == 6) || (name == "snake" && pose == 9);
-}
-
+// Every one of the 80 poses, both parts of the criterion. Measured with
+// bench/bench_poses --seed 11 --poses 10 (docs/articulated.md, "Pose against
+// its rest pose"): SIM min 0.958, lowest level share 0.913 of 1/rnum.
 TEST(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
   const Figures& f = figures();
   const MatchOptions m = preset_configuration(default_preset).match;
@@ -86,7 +74,6 @@ TEST(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
     for (const MatchedPair& p : r.pairs) level[p.level] += p.sim;
     const std::string what = shape.class_name + " pose " + std::to_string(shape.pose);
     EXPECT_GE(r.similarity, 0.95) << what;
-    if (known_level_shortfall(shape.class_name, shape.pose)) continue;
     for (std::uint32_t l = 0; l < rnum; ++l) EXPECT_GE(level[l] * rnum, 0.9) << what << ", level " << l;
   }
 }
