@@ -14,8 +14,8 @@
 // Prints figures; never a pass/fail verdict.
 //
 //   bench_poses [--seed N] [--poses N] [--preset NAME] [--cache DIR] [--list] [MATCH FLAGS]
-//     MATCH FLAGS: --drift-credit --no-drift-credit --drift-reach R --unpack-removed --no-matched-adjacency --labels
-//     RULE --bin-weight B -w W
+//     MATCH FLAGS: --drift-credit --no-drift-credit --drift-reach R --drift-wide-from L --drift-either-edge
+//     --unpack-removed --no-matched-adjacency --labels RULE --bin-weight B -w W
 //     --cache DIR: load/save MRGs there (<seed>-<class>-<pose>.tmrg, rest pose "r")
 //     --list: one line per pose (default: only the poses that miss the criterion)
 
@@ -114,9 +114,10 @@ int main(int argc, char** argv) try {
     else if (f == "--cache") cache = next();
     else if (f == "--list") list = true;
     else
-      match_flags.push_back(f), (f == "--labels" || f == "--bin-weight" || f == "-w" || f == "--drift-reach")
-                                    ? match_flags.push_back(next())
-                                    : void();
+      match_flags.push_back(f),
+          (f == "--labels" || f == "--bin-weight" || f == "-w" || f == "--drift-reach" || f == "--drift-wide-from")
+              ? match_flags.push_back(next())
+              : void();
   }
   Configuration cfg = preset_configuration(preset);
   cfg.pipeline.keep_parts = false;
@@ -129,6 +130,9 @@ int main(int argc, char** argv) try {
     else if (f == "-w") cfg.match.w = std::stod(match_flags[++i]);
     else if (f == "--drift-reach") cfg.match.drift_reach = std::stod(match_flags[++i]);
     else if (f == "--no-drift-credit") cfg.match.drift_credit = false;
+    else if (f == "--drift-wide-from")
+      cfg.match.drift_wide_from = static_cast<std::uint32_t>(std::stoul(match_flags[++i]));
+    else if (f == "--drift-either-edge") cfg.match.drift_either_edge = true;
     else if (f == "--unpack-removed") cfg.match.unpack_removed = true;
     else throw InputError("unknown flag " + f);
   }

@@ -8,7 +8,8 @@
 //     DIR   meshes (*.off, *.off.gz, ...; model name = file name up to the first '.'),
 //           default ../shared/data/watertight-train; CLA default DIR/classes.cla
 //     --matched-adjacency  --labels every_path|in_nlist|one_step|prefer|none
-//     --unpack-removed  --drift-credit  --drift-reach R  -w W  --no-boundary-sets   (matching)
+//     --unpack-removed  --drift-credit  --drift-reach R  --drift-wide-from L  --drift-either-edge
+//     -w W  --no-boundary-sets   (matching)
 //     --rnum R  --area-bins B                       (MRG construction; other caches per setting)
 //   TOPOMATCH_MRG_CACHE=folder   load/save the built MRGs there (<name>.tmrg)
 
@@ -119,13 +120,15 @@ Args parse_args(int argc, char** argv) {
     else if (s == "-w") a.options.w = std::stod(next());
     else if (s == "--bin-weight") a.options.bin_weight = std::stod(next());
     else if (s == "--drift-reach") a.options.drift_reach = std::stod(next());
+    else if (s == "--drift-wide-from") a.options.drift_wide_from = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (s == "--drift-either-edge") a.options.drift_either_edge = true;
     else if (s == "--area-bins") a.pipeline.area_bins = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--rnum") a.pipeline.rnum = static_cast<std::uint32_t>(std::stoul(next()));
     else positional.push_back(s);
     if (s.starts_with("-"))
       a.label += (a.label.empty() ? "" : " ") + s +
                  (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--bin-weight" ||
-                          s == "--drift-reach"
+                          s == "--drift-reach" || s == "--drift-wide-from"
                       ? " " + std::string(argv[i])
                       : "");
   }

@@ -127,16 +127,22 @@ double cell_term(const C& cells, std::uint32_t key, int term) {
   return term == 0 ? cells.a(c) : cells.l(c);
 }
 
+// How many ranges away the drift credit can carry attribute at `level`: 2 at
+// levels >= MatchOptions::drift_wide_from, else 1.
+std::uint32_t band_of(std::uint32_t level, std::uint32_t wide_from) { return level >= wide_from ? 2 : 1; }
+
 // Per level: the sum over the cells x of `from` of min(x, the window of `to`
-// over x's range and its two neighbours in that level).
+// over x's range and the band_of ranges on each side of it in that level).
 template <class F, class T>
-void add_windowed(const F& from, const T& to, int term, std::array<double, max_rnum>& per_level) {
+void add_windowed(const F& from, const T& to, int term, std::uint32_t wide_from,
+                  std::array<double, max_rnum>& per_level) {
   for (std::size_t c = 0; c < from.size(); ++c) {
     const std::uint32_t key = from.key(c);
     const auto level = static_cast<std::uint32_t>(std::bit_width(key + 1u)) - 1;
-    const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2;
-    const double window = (key > first ? cell_term(to, key - 1, term) : 0.0) + cell_term(to, key, term) +
-                          (key < last ? cell_term(to, key + 1, term) : 0.0);
+    const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2, band = band_of(level, wide_from);
+    double window = 0;
+    for (std::uint32_t k = key - std::min(band, key - first); k <= std::min(last, key + band); ++k)
+      window += cell_term(to, k, term);
     per_level[level] += std::min(term == 0 ? from.a(c) : from.l(c), window);
   }
 }
@@ -145,12 +151,12 @@ void add_windowed(const F& from, const T& to, int term, std::array<double, max_r
 // of the two windowed sums. Area bins need no term of their own: per cell
 // their minima sum to at most the areas' (the bins of a node sum to its a).
 template <class R, class S>
-double drift_bound(const R& r, const S& s, double w) {
+double drift_bound(const R& r, const S& s, double w, std::uint32_t wide_from) {
   std::array<double, max_rnum> ra{}, sa{}, rl{}, sl{};
-  add_windowed(r, s, 0, ra);
-  add_windowed(s, r, 0, sa);
-  add_windowed(r, s, 1, rl);
-  add_windowed(s, r, 1, sl);
+  add_windowed(r, s, 0, wide_from, ra);
+  add_windowed(s, r, 0, wide_from, sa);
+  add_windowed(r, s, 1, wide_from, rl);
+  add_windowed(s, r, 1, wide_from, sl);
   double bound = 0;
   for (std::uint32_t level = 0; level < max_rnum; ++level)
     bound += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
@@ -159,14 +165,14 @@ double drift_bound(const R& r, const S& s, double w) {
 
 // The largest total that x (one side's amounts per range of one level, n
 // ranges) can meet of y when the amount of range i may meet y's in ranges
-// i - 1, i and i + 1, each amount at most once: a transport on a band. The
+// i - band .. i + band, each amount at most once: a transport on a band. The
 // greedy that gives each x[i] to the leftmost y it reaches is optimal here
-// (every y[d] is reachable only from x[d - 1 .. d + 1], so a y left for later
-// can only serve fewer amounts). Consumes x and y.
-double band_transport(double* x, double* y, std::size_t n) {
+// (every y[d] is reachable only from x[d - band .. d + band], so a y left for
+// later can only serve fewer amounts). Consumes x and y.
+double band_transport(double* x, double* y, std::size_t n, std::size_t band) {
   double total = 0;
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t d = i == 0 ? 0 : i - 1; d <= i + 1 && d < n && x[i] > 0; ++d) {
+    for (std::size_t d = i < band ? 0 : i - band; d <= i + band && d < n && x[i] > 0; ++d) {
       const double m = std::min(x[i], y[d]);
       x[i] -= m;
       y[d] -= m;
@@ -192,7 +198,8 @@ void by_key(const C& cells, std::uint32_t k, std::vector<double>& out) {
 // components are weighted as sim weighs them (w, and bin_weight between bins
 // and areas when `bins` bins are compared). O((2 + bins) x cells).
 template <class R, class S>
-double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bins, double bin_weight) {
+double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bins, double bin_weight,
+                             std::uint32_t wide_from) {
   thread_local std::vector<double> x, y;
   const std::uint32_t keys = std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
   std::array<double, 2> totals{};  // a, l
@@ -203,8 +210,9 @@ double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bin
     by_key(r, k, x);
     by_key(s, k, y);
     double sum = 0;
-    for (std::uint32_t first = 0, n = 1; first < keys; first += n, n *= 2)
-      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first));
+    for (std::uint32_t first = 0, n = 1, level = 0; first < keys; first += n, n *= 2, ++level)
+      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first),
+                            band_of(level, wide_from));
     (k < 2 ? totals[k] : binned) += sum;
   }
   const double area = bins > 0 ? bin_weight * binned + (1 - bin_weight) * totals[0] : totals[0];
@@ -214,7 +222,8 @@ double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bin
 // The drift credit's bound: the smaller of the two.
 template <class R, class S>
 double drift_credit_bound(const R& r, const S& s, const MatchOptions& o, std::uint32_t bins) {
-  return std::min(drift_bound(r, s, o.w), drift_transport_bound(r, s, o.w, bins, o.bin_weight));
+  return std::min(drift_bound(r, s, o.w, o.drift_wide_from),
+                  drift_transport_bound(r, s, o.w, bins, o.bin_weight, o.drift_wide_from));
 }
 
 }  // namespace

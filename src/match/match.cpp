@@ -109,6 +109,8 @@ void check_options(const MatchOptions& o) {
     throw InputError(fmt::format("match: bin_weight = {} outside [0, 1]", o.bin_weight));
   if (!(o.drift_reach > 0 && o.drift_reach <= 1))
     throw InputError(fmt::format("match: drift_reach = {} outside (0, 1]", o.drift_reach));
+  if (o.drift_wide_from > max_rnum)
+    throw InputError(fmt::format("match: drift_wide_from = {} outside [0, {}]", o.drift_wide_from, max_rnum));
   if (o.max_exhaustive_set < 2 || o.max_exhaustive_set > 16)
     throw InputError(fmt::format("match: max_exhaustive_set = {} outside [2, 16]", o.max_exhaustive_set));
 }
@@ -130,6 +132,8 @@ public:
         bin_weight_(o.bin_weight),
         drift_credit_(o.drift_credit),
         drift_reach_(o.drift_reach),
+        drift_wide_from_(o.drift_wide_from),
+        drift_either_edge_(o.drift_either_edge),
         scratch_(sc),
         stats_(stats) {}
 
@@ -584,13 +588,33 @@ private:
     const double fill = std::min(1.0, std::ldexp(drift_reach_, static_cast<int>(depth)));
     scratch_.drift_near.resize(4 * std::size_t{nc});
     double credit = 0;
-    for (const auto& [p, q] : scratch_.drift_edges_both) {
-      const double v = credit_edge(p, q, nb, depth, fill);
-      credit += v;
-      if (pairs) {
-        (*pairs)[p].sim += 0.5 * v;
-        (*pairs)[q].sim += 0.5 * v;
-      }
+    for (const auto& [p, q] : scratch_.drift_edges_both)
+      credit += credit_to(p, q, credit_edge(p, q, nb, depth, fill), pairs);
+    if (drift_wide_from_ < mrg_[0]->rnum()) credit += credit_wide(nb, pairs);
+    return credit;
+  }
+
+  // Adds half of `v` to the sim of each of elements p and q; returns v.
+  static double credit_to(std::uint32_t p, std::uint32_t q, double v, std::vector<MatchedPair>* pairs) {
+    if (pairs) {
+      (*pairs)[p].sim += 0.5 * v;
+      (*pairs)[q].sim += 0.5 * v;
+    }
+    return v;
+  }
+
+  // MatchOptions::drift_wide_from: the residual excesses of P and U two
+  // ranges apart at levels >= drift_wide_from, joined through a Q by edges
+  // (P, Q) and (Q, U) of drift_edges_both, paired up uncapped, in the order of
+  // those edges. Returns the credit.
+  double credit_wide(std::uint32_t nb, std::vector<MatchedPair>* pairs) {
+    const auto& both = scratch_.drift_edges_both;
+    double credit = 0;
+    for (const auto& [p, q] : both) {
+      if (mrg_[0]->level(scratch_.pair_nodes[scratch_.pair_off[p]]) < drift_wide_from_) continue;
+      const auto from = std::lower_bound(both.begin(), both.end(), std::pair<std::uint32_t, std::uint32_t>{q, 0});
+      for (auto it = from; it != both.end() && it->first == q; ++it)
+        credit += credit_to(p, it->second, credit_edge(p, it->second, nb, 0, 1.0), pairs);
     }
     return credit;
   }
@@ -615,8 +639,13 @@ private:
     }
     auto& both = scratch_.drift_edges_both;
     both.clear();
-    std::set_intersection(scratch_.drift_edges.begin(), scratch_.drift_edges.end(), scratch_.drift_edges_other.begin(),
-                          scratch_.drift_edges_other.end(), std::back_inserter(both));
+    if (drift_either_edge_)
+      std::set_union(scratch_.drift_edges.begin(), scratch_.drift_edges.end(), scratch_.drift_edges_other.begin(),
+                     scratch_.drift_edges_other.end(), std::back_inserter(both));
+    else
+      std::set_intersection(scratch_.drift_edges.begin(), scratch_.drift_edges.end(),
+                            scratch_.drift_edges_other.begin(), scratch_.drift_edges_other.end(),
+                            std::back_inserter(both));
   }
 
   // The credit across the boundary of elements p (below) and q (above):
@@ -660,6 +689,8 @@ private:
   double bin_weight_;
   bool drift_credit_;
   double drift_reach_;
+  std::uint32_t drift_wide_from_;
+  bool drift_either_edge_;
   MatchScratch::Impl& scratch_;  // NLIST, MPAIR, MLISTs and buffers, reused across matches
   MatchStats& stats_;
   double best_mat_ = 0;

@@ -80,6 +80,17 @@ struct MatchOptions {
   /// drift_reach 2^D (at most 1: attribute spread evenly over that range).
   /// 1 never caps (the whole range may drift). In (0, 1].
   double drift_reach = 1.0;
+  /// With drift_credit: at levels >= drift_wide_from, after the credit across
+  /// one boundary, attribute still in excess in P (range r) on one side and in
+  /// U (range r + 2) on the other, P, Q (r + 1) and U joined by same-level
+  /// R-edges in both MRGs, crossed both boundaries and is credited too (not
+  /// capped by drift_reach; each amount once). max_rnum (the default) never.
+  /// In [0, max_rnum].
+  std::uint32_t drift_wide_from = max_rnum;
+  /// With drift_credit: the boundary between P and Q counts when their nodes
+  /// are joined by a same-level R-edge in either MRG, not only in both (a
+  /// T-set split at the boundary in one shape only leaves the edge in one).
+  bool drift_either_edge = false;
 };
 
 /// One element of MPAIR: one node on one side and one or more on the other

@@ -101,19 +101,51 @@ TEST(DriftCredit, CoarseLevelsAreCappedByTheFinestPiecesAtTheBoundary) {
   }
 }
 
+// MatchOptions::drift_wide_from: 0.2 of area moved from range 0 across range
+// 1 (unchanged) into range 2 of the finest level (rnum 3). The credit across
+// one boundary finds no excess in range 1; from level 2 on the wide credit
+// pairs ranges 0 and 2 up, w a = 0.5 x 0.2 / 4 / rnum exactly; from level 3 on
+// (no such level) nothing changes.
+TEST(DriftCredit, TheWideCreditPairsUpAreaMovedAcrossTwoRanges) {
+  FineGraph g, h;
+  g.rnum = h.rnum = 3;
+  g.nodes = {{0, 1, 1}, {1, 1, 1}, {2, 1, 1}, {3, 1, 1}};
+  h.nodes = {{0, 0.8, 1}, {1, 1, 1}, {2, 1.2, 1}, {3, 1, 1}};
+  g.edges = h.edges = {{0, 1}, {1, 2}, {2, 3}};
+  const Mrg r = testing::build_mrg_from_fine(g).mrg, s = testing::build_mrg_from_fine(h).mrg;
+  MatchOptions o;
+  o.drift_credit = true;
+  const double one = match(r, s, o).similarity;
+  o.drift_wide_from = 3;
+  EXPECT_TRUE(same_bits(match(r, s, o).similarity, one));
+  o.drift_wide_from = 2;
+  const MatchResult wide = match(r, s, o);
+  EXPECT_NEAR(wide.similarity - one, 0.5 * 0.2 / 4 / 3, 1e-12);
+  double level2 = 0;
+  for (const MatchedPair& p : wide.pairs) level2 += p.level == 2 ? p.sim : 0;
+  EXPECT_NEAR(level2, 1.0 / 3, 1e-12);  // the finest level is whole again
+  EXPECT_NEAR(wide.similarity, 1.0, 1e-12);
+  const PreparedMrg pr(r), ps(s);
+  EXPECT_LE(wide.similarity, similarity_upper_bound(range_sums(pr), range_sums(ps), o) + 1e-12);
+}
+
 // On random MRGs and their perturbed copies, for every label rule and with
-// matched adjacency off and on, with and without a reach: SIM(R, R) = 1, argument-order freedom bit for
+// matched adjacency off and on, with and without a reach, with the credit
+// across two ranges (drift_wide_from) and on edges of either MRG
+// (drift_either_edge): SIM(R, R) = 1, argument-order freedom bit for
 // bit, similarity() == match(), pair sims sum to SIM, the credit never lowers
 // SIM, and SIM stays under the drift-aware bound of match/bound.h.
 TEST(DriftCredit, KeepsTheInvariantsAndTheBound) {
   MatchScratch scratch;
   for (LabelRule rule : {LabelRule::every_path, LabelRule::none}) {
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < 10; ++variant) {
       MatchOptions o;
       o.label_rule = rule;
       o.matched_adjacency = variant % 2 == 1;
       o.drift_credit = true;
-      o.drift_reach = variant < 2 ? 1.0 : 1.0 / 64;
+      o.drift_reach = variant < 2 || variant >= 8 ? 1.0 : 1.0 / 64;
+      if (variant >= 4) o.drift_wide_from = variant < 6 ? 1 : variant < 8 ? max_rnum : 0;
+      o.drift_either_edge = variant >= 6;
       MatchOptions plain = o;
       plain.drift_credit = false;
       for (std::uint64_t seed = 0; seed < 80; ++seed) {
