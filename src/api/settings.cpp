@@ -59,6 +59,8 @@ bool set_setting(Configuration& c, const std::string& key, const nlohmann::json&
   else if (key == "matched_adjacency") m.matched_adjacency = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "unpack_removed") m.unpack_removed = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "drift_credit") m.drift_credit = setting_value<bool>(value, key, what, 0, 1);
+  else if (key == "drift_either_edge") m.drift_either_edge = setting_value<bool>(value, key, what, 0, 1);
+  else if (key == "drift_wide_from") m.drift_wide_from = setting_value<std::uint32_t>(value, key, what, 0, max_rnum);
   else if (key == "max_exhaustive_set") m.max_exhaustive_set = setting_value<std::uint32_t>(value, key, what, 2, 16);
   else if (key == "max_resampled_vertices")
     c.pipeline.max_resampled_vertices = setting_value<std::size_t>(value, key, what, 1, 4e9);

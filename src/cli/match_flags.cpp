@@ -31,6 +31,8 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   options.bin_weight = d.bin_weight;
   options.drift_credit = d.drift_credit;
   options.drift_reach = d.drift_reach;
+  options.drift_wide_from = d.drift_wide_from;
+  options.drift_either_edge = d.drift_either_edge;
   auto* o = cmd.add_option("-w,--weight", options.w, "Weight w of area against length in sim (section 5.4)")
                 ->check(in_range(0.0, 1.0))
                 ->capture_default_str();
@@ -67,6 +69,16 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
           ->check(in_range(std::nextafter(0.0, 1.0), 1.0))
           ->capture_default_str();
   bind_match(b, o, options.drift_reach, &MatchOptions::drift_reach);
+  o = cmd.add_option("--drift-wide-from", options.drift_wide_from,
+                     "With the drift credit: from this level on, attribute may also have crossed two range "
+                     "boundaries (16: never; docs/matching.md section 14)")
+          ->check(in_range(0u, max_rnum))
+          ->capture_default_str();
+  bind_match(b, o, options.drift_wide_from, &MatchOptions::drift_wide_from);
+  o = cmd.add_flag("--drift-either-edge,!--no-drift-either-edge", options.drift_either_edge,
+                   "With the drift credit: a boundary counts when an R-edge joins the two pairs in either MRG, not "
+                   "only in both (docs/matching.md section 14)");
+  bind_match(b, o, options.drift_either_edge, &MatchOptions::drift_either_edge);
 }
 
 }  // namespace topomatch::cli

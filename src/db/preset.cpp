@@ -41,6 +41,7 @@ Configuration preset_configuration(std::string_view name) {
     c.match.label_rule = LabelRule::none;
     c.match.drift_credit = true;
     c.match.drift_reach = 1.0 / 64;  // one finest range at rnum 7 (docs/matching.md section 14)
+    c.match.drift_wide_from = 6;     // the finest level at rnum 7 (docs/matching.md section 14)
     return c;
   }
   throw InputError(fmt::format("unknown preset '{}' (known: {})", name, fmt::join(preset_names(), ", ")));
@@ -67,7 +68,9 @@ nlohmann::ordered_json match_options_to_json(const MatchOptions& o) {
           {"unpack_removed", o.unpack_removed},
           {"bin_weight", o.bin_weight},
           {"drift_credit", o.drift_credit},
-          {"drift_reach", o.drift_reach}};
+          {"drift_reach", o.drift_reach},
+          {"drift_wide_from", o.drift_wide_from},
+          {"drift_either_edge", o.drift_either_edge}};
 }
 
 namespace {
@@ -104,7 +107,11 @@ MatchOptions match_options_from_json(const nlohmann::json& j, MatchOptions o) {
     else if (key == "drift_reach") {
       o.drift_reach = number_in(v, key, 0, 1);
       if (o.drift_reach == 0) throw InputError("matching option drift_reach = 0 outside (0, 1]");
-    } else throw InputError(fmt::format("'{}' is not a matching option (known: {})", key, known_keys()));
+    } else if (key == "drift_wide_from") {
+      if (!v.is_number_integer()) throw InputError("matching option 'drift_wide_from' must be an integer");
+      o.drift_wide_from = static_cast<std::uint32_t>(number_in(v, key, 0, max_rnum));
+    } else if (key == "drift_either_edge") o.drift_either_edge = boolean(v, key);
+    else throw InputError(fmt::format("'{}' is not a matching option (known: {})", key, known_keys()));
   }
   return o;
 }

@@ -30,7 +30,8 @@ std::vector<std::string> preset_names();
 /// The configuration of a preset: "paper" gives PipelineOptions{} and
 /// MatchOptions{}; "topomatch" adds 7 curvature area bins (section 7) compared
 /// with bin weight 0.5, matched adjacency, no MLIST rule and the drift credit
-/// with a reach of 1/64 of mu_n. Throws InputError naming the presets
+/// with a reach of 1/64 of mu_n, across two ranges at the finest level (6;
+/// drift_wide_from). Throws InputError naming the presets
 /// for an unknown name.
 Configuration preset_configuration(std::string_view name);
 
@@ -40,7 +41,8 @@ const char* label_rule_name(LabelRule rule);
 LabelRule parse_label_rule(std::string_view name);
 
 /// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency",
-/// "label_rule", "unpack_removed", "bin_weight", "drift_credit", "drift_reach"}.
+/// "label_rule", "unpack_removed", "bin_weight", "drift_credit", "drift_reach",
+/// "drift_wide_from", "drift_either_edge"}.
 nlohmann::ordered_json match_options_to_json(const MatchOptions& options);
 
 /// The inverse of match_options_to_json for the keys `j` holds (an object;
@@ -48,7 +50,8 @@ nlohmann::ordered_json match_options_to_json(const MatchOptions& options);
 /// applied. Front ends that take matching options by name (an HTTP service's
 /// parameters) use it. Throws InputError for a key that is not an option, a
 /// value of the wrong type, or one outside its range (w and bin_weight in
-/// [0, 1], max_exhaustive_set in [2, 16], label_rule a known name).
+/// [0, 1], max_exhaustive_set in [2, 16], drift_wide_from an integer in
+/// [0, max_rnum], label_rule a known name).
 MatchOptions match_options_from_json(const nlohmann::json& j, MatchOptions base);
 
 /// {"preset", "mrg": mrg_params_to_json(mrg_params(pipeline)), "match":

@@ -2,7 +2,10 @@
 // each of 10 random poses of every character against its rest pose has
 // SIM >= 0.95 and every level's matched sim >= 90 % of 1/rnum (issue 12), and
 // every character's rest pose is closer to each of its own poses than to any
-// pose of another character.
+// pose of another character. No pose is excepted: the two that missed the
+// per-level part at the finest level (hand pose 6, snake pose 9) pass since
+// the default credits drift across two ranges there (MatchOptions::
+// drift_wide_from; docs/articulated.md, "Pose against its rest pose").
 
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
@@ -60,21 +63,6 @@ TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
   }
 }
 
-// Poses of seed 11 that miss the per-level part of the criterion under the
-// default preset (their SIM is >= 0.95 and asserted), measured with
-// bench/bench_poses (docs/articulated.md, "Pose against its rest pose"): the
-// finest level of the hand's pose 6 (0.894 of 1/rnum) and of the snake's
-// pose 9 (0.895); most of the loss is attribute differences of matched pairs
-// that the drift credit cannot pair up (not between two pairs adjacent in
-// both MRGs, or moved across more than one range), the rest nodes left
-// unmatched (hand: 0.073 pair difference, 0.033 unmatched; snake: 0.091 and
-// 0.014). The drift reach does not cap the finest level and leaves them as
-// they were; a credit across more ranges would cover them but is the cascade
-// the reach prevents.
-bool known_level_shortfall(const std::string& name, unsigned pose) {
-  return (name == "hand" && pose == 6) || (name == "snake" && pose == 9);
-}
-
 TEST(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
   const Figures& f = figures();
   const MatchOptions m = preset_configuration(default_preset).match;
@@ -86,7 +74,6 @@ TEST(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
     for (const MatchedPair& p : r.pairs) level[p.level] += p.sim;
     const std::string what = shape.class_name + " pose " + std::to_string(shape.pose);
     EXPECT_GE(r.similarity, 0.95) << what;
-    if (known_level_shortfall(shape.class_name, shape.pose)) continue;
     for (std::uint32_t l = 0; l < rnum; ++l) EXPECT_GE(level[l] * rnum, 0.9) << what << ", level " << l;
   }
 }
