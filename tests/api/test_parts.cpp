@@ -191,7 +191,9 @@ TEST(Settings, SettingsJsonGivesTheConfigurationBack) {
                                                                                {"height_axis", "y"},
                                                                                {"w", 0.3},
                                                                                {"max_resampled_vertices", 1000},
-                                                                               {"label_rule", "one_step"}}}) {
+                                                                               {"label_rule", "one_step"},
+                                                                               {"drift_wide_from", 3},
+                                                                               {"drift_either_edge", true}}}) {
     const Configuration c = api::configuration_from_json(given);
     const nlohmann::json settings = api::settings_json(c);
     const Configuration back = api::configuration_from_json(settings);
@@ -213,6 +215,8 @@ TEST(Settings, RefuseUnknownKeysWrongTypesAndRanges) {
   };
   EXPECT_NE(message({{"rnun", 5}}).find("unknown setting 'rnun' (known: preset, rnum,"), std::string::npos);
   EXPECT_NE(message({{"rnum", 17}}).find("rnum must be an integer in [1, 16]"), std::string::npos);
+  EXPECT_NE(message({{"drift_wide_from", 17}}).find("drift_wide_from must be an integer in [0, 16]"),
+            std::string::npos);
   EXPECT_NE(message({{"rnum", 2.5}}).find("rnum must be an integer"), std::string::npos);
   EXPECT_NE(message({{"resample", 1}}).find("resample must be true or false"), std::string::npos);
   EXPECT_NE(message({{"w", 1.5}}).find("w must be a number in [0, 1]"), std::string::npos);

@@ -23,7 +23,7 @@ namespace topomatch {
 namespace {
 
 // Each preset's options, and with drift credit, matched adjacency and the
-// removal rule toggled, and another label rule.
+// removal rule toggled, another label rule, and the widest drift credit.
 std::vector<MatchOptions> option_variants() {
   std::vector<MatchOptions> out;
   for (const std::string& preset : preset_names()) {
@@ -39,6 +39,11 @@ std::vector<MatchOptions> option_variants() {
     o = base;
     o.label_rule = base.label_rule == LabelRule::none ? LabelRule::prefer : LabelRule::none;
     o.w = 0.3;
+    out.push_back(o);
+    o = base;  // the drift credit across two ranges at every level, on edges of either MRG
+    o.drift_credit = true;
+    o.drift_wide_from = 0;
+    o.drift_either_edge = true;
     out.push_back(o);
   }
   return out;
