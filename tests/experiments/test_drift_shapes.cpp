@@ -29,7 +29,8 @@ Pair ellipsoid_and_torus(const PipelineOptions& p) {
 }
 
 // Measured: 0.777 without the credit, 0.828 with it uncapped, 0.805 with the
-// default preset's reach.
+// default preset's reach, 0.811 with the wide credit at the finest level too
+// (the default preset).
 TEST(DriftShapes, EllipsoidAndTorusStayApartUnderTheDefaultPreset) {
   Configuration c = preset_configuration(default_preset);
   c.pipeline.keep_parts = false;
