@@ -5,7 +5,7 @@
 // exhaustive top-k. Matching options: the database's preset, given as
 // --preset (default topomatch).
 //
-//   bench_prune DATABASE [--preset paper|topomatch] [-k 10]
+//   bench_prune DATABASE [--preset paper|topomatch] [-k 10] [--drift-wide-from L]
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -28,11 +28,14 @@ int main(int argc, char** argv) {
   }
   std::string preset = std::string(default_preset);
   std::size_t k = 10;
+  long wide_from = -1;  // the preset's
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--preset")) preset = argv[i + 1];
     if (!std::strcmp(argv[i], "-k")) k = std::stoul(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--drift-wide-from")) wide_from = std::stol(argv[i + 1]);
   }
-  const MatchOptions options = preset_configuration(preset).match;
+  MatchOptions options = preset_configuration(preset).match;
+  if (wide_from >= 0) options.drift_wide_from = static_cast<std::uint32_t>(wide_from);
   const Database db = Database::open(argv[1]);
   const std::vector<Entry> entries = db.load_entries(Descriptor::mrg);
   const std::size_t n = entries.size();
