@@ -2,7 +2,10 @@
 // each of 10 random poses of every character against its rest pose has
 // SIM >= 0.95 and every level's matched sim >= 90 % of 1/rnum (issue 12), and
 // every character's rest pose is closer to each of its own poses than to any
-// pose of another character.
+// pose of another character. No pose is excepted: the two that missed the
+// per-level part at the finest level (hand pose 6, snake pose 9) pass since
+// the default credits drift across two ranges there (MatchOptions::
+// drift_wide_from; docs/articulated.md, "Pose against its rest pose").
 
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
