@@ -67,7 +67,7 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOp
     sums += double(e.sums.memory());
   }
   std::vector<double> ms;
-  double comparisons = 0;
+  double comparisons = 0, stopped = 0;
   std::vector<Query> query_list(queries);
   std::vector<SearchResult> exact(queries);
   for (std::size_t q = 0; q < queries; ++q) {
@@ -80,14 +80,16 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOp
     exact[q] = search(query, entries, Descriptor::mrg, options);
     ms.push_back(t.lap());
     comparisons += double(exact[q].comparisons);
+    stopped += double(exact[q].stopped);
   }
   std::printf("%s",
               fmt::format("{:>8} entries ({} distinct): {:7.0f} B/entry held ({:.0f} packed MRG, {:.0f} range sums), "
                           "{:7.0f} B/entry RSS; built in {:.1f} s; search p50 {:.1f} ms, p99 {:.1f} ms, "
-                          "{:.0f} comparisons/query ({:.2f} %)\n",
+                          "{:.0f} comparisons/query ({:.2f} %, {:.0f} stopped early)\n",
                           n, std::min(n, distinct), held / double(n), packed / double(n), sums / double(n),
                           rss_growth / double(n), build_ms / 1000, bench::quantile(ms, 0.5), bench::quantile(ms, 0.99),
-                          comparisons / double(queries), 100 * comparisons / double(queries) / double(n))
+                          comparisons / double(queries), 100 * comparisons / double(queries) / double(n),
+                          stopped / double(queries))
                   .c_str());
   // The approximate mode: recall@10 of the first hits against the exact ones.
   for (std::size_t budget : {64u, 256u}) {

@@ -142,6 +142,7 @@ nlohmann::json search_view_json(const std::string& query, const SearchView& s) {
           {"models_without_descriptor", s.models_without_descriptor},
           {"comparisons", s.result.comparisons},
           {"saved", s.result.saved},
+          {"stopped", s.result.stopped},
           {"exact", s.result.exact},
           {"time_ms", {{"load", s.load_ms}, {"query", s.query_ms}, {"search", s.search_ms}}},
           {"results", std::move(results)}};

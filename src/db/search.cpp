@@ -5,6 +5,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <limits>
 #include <mutex>
 #include <numeric>
 
@@ -15,6 +17,7 @@ namespace topomatch {
 namespace {
 
 constexpr double k_bound_slack = 1e-9;
+constexpr double k_no_threshold = -std::numeric_limits<double>::infinity();
 
 void require_descriptor(const Entry& e, Descriptor d) {
   if (d == Descriptor::mrg ? !e.has_mrg : e.d2.empty())
@@ -54,6 +57,14 @@ private:
 SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
                    const std::function<double(std::size_t)>& similarity, std::size_t k, std::size_t batch,
                    const std::function<void(std::span<const std::size_t>)>& before_round, std::size_t max_comparisons) {
+  return top_k(
+      names, upper_bounds, [&](std::size_t i, double) { return similarity(i); }, k, batch, before_round,
+      max_comparisons);
+}
+
+SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
+                   const ThresholdSimilarity& similarity, std::size_t k, std::size_t batch,
+                   const std::function<void(std::span<const std::size_t>)>& before_round, std::size_t max_comparisons) {
   const std::size_t n = names.size();
   auto better = [&](const SearchHit& x, const SearchHit& y) {
     if (x.similarity != y.similarity) return x.similarity > y.similarity;
@@ -72,7 +83,7 @@ SearchResult top_k(std::span<const std::string* const> names, std::span<const do
     std::iota(all.begin(), all.end(), std::size_t(0));
     if (before_round) before_round(all);
     scored.resize(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { scored[i] = {i, similarity(i)}; });
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { scored[i] = {i, similarity(i, k_no_threshold)}; });
     result.comparisons = n;
   } else {
     BoundOrder order(upper_bounds);
@@ -88,10 +99,13 @@ SearchResult top_k(std::span<const std::string* const> names, std::span<const do
       round.clear();
       while (round.size() < batch && !order.empty()) round.push_back(order.pop());
       if (before_round) before_round(round);
+      // A candidate below the k-th found by more than the allowance cannot
+      // enter the top k: its comparison may stop as soon as that is proved.
+      const double threshold = best.size() == k ? best.back().similarity - k_bound_slack : k_no_threshold;
       const std::size_t first = best.size();
       best.resize(first + round.size());
       tbb::parallel_for(std::size_t(0), round.size(), [&](std::size_t t) {
-        best[first + t] = {round[t], similarity(round[t])};
+        best[first + t] = {round[t], similarity(round[t], threshold)};
       });
       result.comparisons += round.size();
       std::sort(best.begin(), best.end(), better);
@@ -143,16 +157,38 @@ void require_query_rnum(const Query& query, std::span<const Entry> entries) {
   }
 }
 
-std::vector<double> upper_bounds(const Query& query, std::span<const Entry> entries, const SearchOptions& options) {
-  std::vector<double> bounds;
-  if (!options.prune) return bounds;
-  bounds.resize(entries.size());
+// One parallel pass over the entries of an MRG search: their names, their
+// bounds (with options.prune) and the checks of names_of, require_query_rnum
+// and (with `loaded`) of every MRG being loaded. A failed check is thrown by
+// those functions' serial scans, so the error names the first bad entry.
+void mrg_pass(const Query& query, std::span<const Entry> entries, const SearchOptions& options, bool loaded,
+              std::vector<const std::string*>& names, std::vector<double>& bounds) {
+  if (!query.mrg) {
+    names_of(entries, Descriptor::mrg);
+    require_query_rnum(query, entries);
+  }
+  const std::uint32_t rnum = query.mrg->rnum();
+  names.resize(entries.size());
+  bounds.resize(options.prune ? entries.size() : 0);
+  const QueryBound bound(query.sums, options.match);
+  std::atomic<bool> bad{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, entries.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        bounds[i] = similarity_upper_bound(query.sums, entries[i].sums, options.match);
+                      bool ok = true;
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const Entry& e = entries[i];
+                        names[i] = &e.name;
+                        const std::uint32_t entry_rnum = e.mrg.rnum();  // 0: not loaded
+                        ok = ok && e.has_mrg && (entry_rnum == rnum || entry_rnum == 0) && (!loaded || entry_rnum != 0);
+                        if (options.prune) bounds[i] = bound(e.sums);
+                      }
+                      if (!ok) bad = true;
                     });
-  return bounds;
+  if (!bad) return;
+  names_of(entries, Descriptor::mrg);
+  require_query_rnum(query, entries);
+  for (const Entry& e : entries)
+    if (e.mrg.empty()) throw InputError(fmt::format("model '{}' ({}): its MRG is not loaded", e.name, e.path));
 }
 
 // One thread's buffers for comparisons: the matcher's and the unpacked candidate's.
@@ -161,54 +197,66 @@ struct CompareScratch {
   PreparedMrg entry;
 };
 
-// SIM of the query with a packed MRG, unpacked here into the thread's buffer.
+// SIM of the query with a packed MRG, unpacked here into the thread's
+// buffer, or a value below `threshold` once SIM is proved below it (counted
+// in `stopped`).
 double packed_similarity(const Query& query, const PackedMrg& packed, const Entry& e, const MatchOptions& options,
-                         CompareScratch& scratch) {
+                         CompareScratch& scratch, double threshold, std::atomic<std::size_t>& stopped) {
   if (query.mrg->rnum() != packed.rnum())
     require_same_rnum(query.mrg->rnum(), packed.rnum(), fmt::format("the query and model '{}'", e.name));
   packed.prepare(scratch.entry, fmt::format("model '{}' ({})", e.name, e.path));
-  return similarity(*query.mrg, scratch.entry, options, scratch.match);
+  bool stop = false;
+  const double v = similarity_bounded(*query.mrg, scratch.entry, options, scratch.match, threshold, &stop);
+  if (stop) stopped.fetch_add(1, std::memory_order_relaxed);
+  return v;
 }
 
 }  // namespace
 
 SearchResult search(const Query& query, std::span<const Entry> entries, Descriptor descriptor,
                     const SearchOptions& options) {
-  const std::vector<const std::string*> names = names_of(entries, descriptor);
   if (descriptor == Descriptor::d2) {
+    const std::vector<const std::string*> names = names_of(entries, descriptor);
     if (query.d2.empty()) throw InputError("the query has no D2 descriptor");
     return top_k(
         names, {}, [&](std::size_t i) { return d2_similarity(query.d2, entries[i].d2); }, options.k, options.batch);
   }
-  require_query_rnum(query, entries);
-  for (const Entry& e : entries)
-    if (e.mrg.empty()) throw InputError(fmt::format("model '{}' ({}): its MRG is not loaded", e.name, e.path));
+  std::vector<const std::string*> names;
+  std::vector<double> bounds;
+  mrg_pass(query, entries, options, true, names, bounds);
   tbb::enumerable_thread_specific<CompareScratch> scratch;
-  auto sim = [&](std::size_t i) {
-    return packed_similarity(query, entries[i].mrg, entries[i], options.match, scratch.local());
+  std::atomic<std::size_t> stopped{0};
+  auto sim = [&](std::size_t i, double threshold) {
+    return packed_similarity(query, entries[i].mrg, entries[i], options.match, scratch.local(), threshold, stopped);
   };
-  return top_k(names, upper_bounds(query, entries, options), sim, options.k, options.batch, {},
-               options.max_comparisons);
+  SearchResult result =
+      top_k(names, bounds, ThresholdSimilarity(sim), options.k, options.batch, {}, options.max_comparisons);
+  result.stopped = stopped.load();
+  return result;
 }
 
 SearchResult search_fetching(const Query& query, std::span<const Entry> entries, const MrgFetch& fetch,
                              const SearchOptions& options) {
-  const std::vector<const std::string*> names = names_of(entries, Descriptor::mrg);
-  require_query_rnum(query, entries);
+  std::vector<const std::string*> names;
+  std::vector<double> bounds;
+  mrg_pass(query, entries, options, false, names, bounds);
   std::vector<PackedMrg> fetched(entries.size());
   auto before_round = [&](std::span<const std::size_t> round) {
     for (std::size_t i : round)
       if (entries[i].mrg.empty()) fetched[i] = fetch(i);
   };
   tbb::enumerable_thread_specific<CompareScratch> scratch;
-  auto sim = [&](std::size_t i) {
+  std::atomic<std::size_t> stopped{0};
+  auto sim = [&](std::size_t i, double threshold) {
     const PackedMrg& packed = entries[i].mrg.empty() ? fetched[i] : entries[i].mrg;
-    const double s = packed_similarity(query, packed, entries[i], options.match, scratch.local());
+    const double s = packed_similarity(query, packed, entries[i], options.match, scratch.local(), threshold, stopped);
     if (&packed == &fetched[i]) fetched[i] = PackedMrg();  // compared once: let it go
     return s;
   };
-  return top_k(names, upper_bounds(query, entries, options), sim, options.k, options.batch, before_round,
-               options.max_comparisons);
+  SearchResult result =
+      top_k(names, bounds, ThresholdSimilarity(sim), options.k, options.batch, before_round, options.max_comparisons);
+  result.stopped = stopped.load();
+  return result;
 }
 
 namespace {

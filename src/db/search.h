@@ -78,6 +78,9 @@ struct SearchResult {
   std::vector<SearchHit> hits;
   std::size_t comparisons = 0;  ///< similarities computed
   std::size_t saved = 0;        ///< entries - comparisons
+  /// Of the comparisons, those stopped once the running bound of
+  /// match/running_bound.h proved SIM below the k-th similarity found.
+  std::size_t stopped = 0;
   /// The hits are the exhaustive ranking's first k (always, unless
   /// SearchOptions::max_comparisons stopped the search early).
   bool exact = true;
@@ -96,6 +99,20 @@ struct SearchResult {
 /// hits anyway).
 SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
                    const std::function<double(std::size_t)>& similarity, std::size_t k, std::size_t batch,
+                   const std::function<void(std::span<const std::size_t>)>& before_round = {},
+                   std::size_t max_comparisons = 0);
+
+/// `similarity(i, threshold)`: the similarity of entry i, or any value below
+/// `threshold` when the similarity is below it (a comparison that stopped as
+/// soon as it proved that).
+using ThresholdSimilarity = std::function<double(std::size_t, double)>;
+
+/// top_k with comparisons that may stop early: each round's are given the
+/// k-th similarity found before the round minus the rounding allowance
+/// (-infinity until k are found), so the hits, their similarities and
+/// `comparisons` are those of the top_k above.
+SearchResult top_k(std::span<const std::string* const> names, std::span<const double> upper_bounds,
+                   const ThresholdSimilarity& similarity, std::size_t k, std::size_t batch,
                    const std::function<void(std::span<const std::size_t>)>& before_round = {},
                    std::size_t max_comparisons = 0);
 

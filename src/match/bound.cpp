@@ -347,6 +347,41 @@ double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, con
                       options.bin_weight);
 }
 
+QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : query_(query), options_(options) {
+  flat_ = !options.drift_credit && is_dense(query);
+  if (!flat_) return;
+  bins_ = bins_of(query);
+  for (const RangeSum& cell : query) {
+    a_.push_back(cell.a);
+    l_.push_back(cell.l);
+    bin_.insert(bin_.end(), cell.bins.begin(), cell.bins.end());
+  }
+}
+
+// dense_bound's arithmetic, in its order, on the flat arrays.
+double QueryBound::operator()(const CompactRangeSums& s) const {
+  if (!flat_ || !s.dense()) return similarity_upper_bound(query_, s, options_);
+  const std::uint32_t bins = compared_bins(bins_, s.bin_count(), options_);
+  const double w = options_.w, bin_weight = options_.bin_weight;
+  const std::size_t n = std::min(a_.size(), s.cell_count());
+  double bound = 0;
+  for (std::uint32_t level = 0; (std::size_t{1} << level) - 1 < n; ++level) {
+    const double step = s.step(level);
+    const std::size_t end = std::min(n, (std::size_t{2} << level) - 1);
+    for (std::size_t c = (std::size_t{1} << level) - 1; c < end; ++c) {
+      const std::uint16_t* v = s.raw(c);
+      double area = std::min(a_[c], double(v[0]) * step);
+      if (bins > 0) {
+        double binned = 0;
+        for (std::uint32_t b = 0; b < bins; ++b) binned += std::min(bin_[c * bins_ + b], double(v[2 + b]) * step);
+        area = bin_weight * binned + (1 - bin_weight) * area;
+      }
+      bound += w * area + (1 - w) * std::min(l_[c], double(v[1]) * step);
+    }
+  }
+  return bound;
+}
+
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, double w) {
   return merged_bound(ExactCells{r}, ExactCells{s}, w, 0, 0);
 }

@@ -108,6 +108,23 @@ private:
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options);
 /// The same with the entry's sums compact (rounded up: the bound only grows).
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options);
+/// similarity_upper_bound(query, s, options) for many entries s: the same
+/// value bit for bit, with the query's sums laid out once in flat arrays so
+/// that the common case (both sides dense, as on connected surfaces, without
+/// the drift credit) is one pass over the entry's values.
+class QueryBound {
+public:
+  QueryBound(const RangeSums& query, const MatchOptions& options);
+  double operator()(const CompactRangeSums& s) const;
+
+private:
+  const RangeSums& query_;
+  const MatchOptions& options_;
+  bool flat_ = false;  // the query is dense and there is no drift credit
+  std::uint32_t bins_ = 0;
+  std::vector<double> a_, l_, bin_;  // per cell; bins cell-major
+};
+
 /// The bound without area bins (bin_weight 0), weight w.
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, double w);
 

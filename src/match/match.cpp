@@ -5,11 +5,13 @@
 #include <bit>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "common/error.h"
+#include "match/running_bound.h"
 
 namespace topomatch {
 
@@ -90,6 +92,7 @@ struct MatchScratch::Impl {
   std::vector<double> drift_excess, drift_side0, drift_near;
   std::vector<std::uint32_t> drift_walk;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> drift_edges, drift_edges_other, drift_edges_both;
+  RunningBound bound;  // similarity_bounded
 };
 
 struct MatchAccess {
@@ -121,6 +124,7 @@ public:
   Matcher(const PreparedMrg& g0, const PreparedMrg& g1, const MatchOptions& o, MatchScratch::Impl& sc,
           MatchStats& stats)
       : mrg_{&g0, &g1},
+        options_(o),
         w_(o.w),
         sets_(o.boundary_sets),
         matched_adj_(o.matched_adjacency),
@@ -133,6 +137,15 @@ public:
         scratch_(sc),
         stats_(stats) {}
 
+  // similarity_bounded: keep the running bound (match/running_bound.h) and
+  // stop once it is below `threshold`; `lowest` records its lowest value.
+  void bound_by(double threshold, double* lowest) {
+    bounded_ = true;
+    threshold_ = threshold;
+    lowest_ = lowest;
+  }
+  bool stopped() const { return stopped_; }
+
   double run(std::vector<MatchedPair>* pairs) {
     for (int t = 0; t < 2; ++t) scratch_.side[t].reset(mrg_[t]->node_count());
     scratch_.pool_label.clear();
@@ -142,11 +155,13 @@ public:
     scratch_.pair_off.assign(1, 0);
     scratch_.pair_mid.clear();
 
+    if (bounded_) scratch_.bound.reset(*mrg_[0], *mrg_[1], options_);
     // Step 1: the coarsest R-nodes of both MRGs.
     for (std::uint32_t t = 0; t < 2; ++t)
       for (std::uint32_t i = mrg_[t]->level_begin(0); i < mrg_[t]->level_end(0); ++i) enter(t, i, k_none);
 
     double total = 0;
+    if (bounded_ && below_threshold(total)) return bound_value_;
     while (!scratch_.heap.empty()) {
       std::pop_heap(scratch_.heap.begin(), scratch_.heap.end(), selected_after);
       const HeapEntry e = scratch_.heap.back();
@@ -155,12 +170,22 @@ public:
       ++stats_.selections;
       const double sim = select(e.side, e.id, pairs);
       if (sim >= 0) total += sim;
+      if (bounded_ && below_threshold(total)) return bound_value_;
     }
+    if (lowest_) *lowest_ = std::min(*lowest_, scratch_.bound.value(total));
     if (drift_credit_) total += credit_drift(pairs);
     return std::min(total, 1.0);
   }
 
 private:
+  // The running bound's check (its value with the MPAIR sims so far).
+  bool below_threshold(double total) {
+    bound_value_ = scratch_.bound.value(total);
+    if (lowest_) *lowest_ = std::min(*lowest_, bound_value_);
+    stopped_ = bound_value_ < threshold_;
+    return stopped_;
+  }
+
   double self_sim(const Attribute& x) const { return w_ * x.a + (1 - w_) * x.l; }
   double loss(const Attribute& x, const Attribute& y) const {
     return 0.5 * (self_sim(x) + self_sim(y)) - attribute_sim(x, y, w_);
@@ -172,6 +197,7 @@ private:
     scratch_.side[t].anchor[i] = anchor;
     scratch_.heap.push_back({self_sim(g.attr(i)), g.attr(i).a, g.level(i), g.range(i), t, i});
     std::push_heap(scratch_.heap.begin(), scratch_.heap.end(), selected_after);
+    if (bounded_) scratch_.bound.enter(t, i, anchor);
   }
 
   bool mlist_equal(std::uint32_t s, std::uint32_t m, std::uint32_t o, std::uint32_t n) const {
@@ -437,6 +463,7 @@ private:
     if (scratch_.cand.empty()) {
       scratch_.side[s].state[m] = k_removed;
       ++stats_.removed;
+      if (bounded_) scratch_.bound.removed(s, m);
       if (unpack_removed_)
         for (std::uint32_t c : gs.children(m)) enter(s, c, scratch_.side[s].anchor[m]);
       return -1;
@@ -474,6 +501,10 @@ private:
     for (std::uint32_t c : scratch_.best_set) {
       scratch_.side[o].state[c] = k_matched;
       scratch_.side[o].pair_of[c] = label;
+    }
+    if (bounded_) {
+      scratch_.bound.matched(s, m);
+      for (std::uint32_t c : scratch_.best_set) scratch_.bound.matched(o, c);
     }
     propagate(s, &m, 1, label);
     propagate(o, scratch_.best_set.data(), scratch_.best_set.size(), label);
@@ -651,6 +682,7 @@ private:
   }
 
   const PreparedMrg* mrg_[2];  // the two MRGs in canonical order (side 0, side 1)
+  const MatchOptions& options_;
   double w_;
   bool sets_;
   bool matched_adj_;
@@ -665,16 +697,30 @@ private:
   double best_mat_ = 0;
   std::uint32_t m_ = 0;  // the node being matched (for try_set)
   std::size_t best_set_size_ = 0;
+  bool bounded_ = false;  // bound_by
+  bool stopped_ = false;
+  double threshold_ = 0;
+  double bound_value_ = 0;
+  double* lowest_ = nullptr;
+};
+
+// What similarity_bounded asks of a run.
+struct RunBound {
+  double threshold = 0;
+  bool* stopped = nullptr;
+  double* lowest = nullptr;
 };
 
 // Runs on the canonical order of (r, s); mirrors pairs back when swapped.
 double run_canonical(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch,
-                     MatchStats& stats, std::vector<MatchedPair>* pairs) {
+                     MatchStats& stats, std::vector<MatchedPair>* pairs, const RunBound* bound = nullptr) {
   check_options(options);
   check_comparable(r, s);
   const bool swapped = PreparedMrg::compare(r, s) > 0;
   Matcher matcher(swapped ? s : r, swapped ? r : s, options, MatchAccess::get(scratch), stats);
+  if (bound && !options.unpack_removed) matcher.bound_by(bound->threshold, bound->lowest);
   const double sim = matcher.run(pairs);
+  if (bound && bound->stopped) *bound->stopped = matcher.stopped();
   if (swapped && pairs)
     for (auto& p : *pairs) std::swap(p.r_nodes, p.s_nodes);
   return sim;
@@ -699,6 +745,16 @@ MatchResult match(const Mrg& r, const Mrg& s, const MatchOptions& options) {
 double similarity(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch) {
   MatchStats stats;
   return run_canonical(r, s, options, scratch, stats, nullptr);
+}
+
+double similarity_bounded(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options,
+                          MatchScratch& scratch, double threshold, bool* stopped, double* lowest) {
+  MatchStats stats;
+  if (lowest) *lowest = std::numeric_limits<double>::infinity();
+  if (stopped) *stopped = false;
+  const RunBound bound{threshold, stopped, lowest};
+  const bool keep_bound = lowest || threshold > -std::numeric_limits<double>::infinity();
+  return run_canonical(r, s, options, scratch, stats, nullptr, keep_bound ? &bound : nullptr);
 }
 
 }  // namespace topomatch

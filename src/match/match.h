@@ -137,6 +137,16 @@ MatchResult match(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions
 /// for search. Same throws.
 double similarity(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options, MatchScratch& scratch);
 
+/// SIM(R, S) when it is at least `threshold` (a search's k-th similarity so
+/// far): the match keeps the running upper bound of match/running_bound.h and
+/// stops as soon as it is below `threshold`, returning that bound (a value >=
+/// SIM and < threshold, *stopped set); otherwise returns similarity()'s value
+/// bit for bit. -infinity never stops. With options.unpack_removed there is no
+/// running bound and the match always runs to the end. `lowest` (for tests):
+/// the lowest value the bound took (+infinity without one). Same throws.
+double similarity_bounded(const PreparedMrg& r, const PreparedMrg& s, const MatchOptions& options,
+                          MatchScratch& scratch, double threshold, bool* stopped = nullptr, double* lowest = nullptr);
+
 /// sim(x, y) of section 5.4: w min(a) + (1 - w) min(l).
 inline double attribute_sim(const Attribute& x, const Attribute& y, double w) {
   return w * (x.a < y.a ? x.a : y.a) + (1 - w) * (x.l < y.l ? x.l : y.l);

@@ -108,7 +108,7 @@ TEST(Bound, IsAtLeastSimForManyPairsAndWeights) {
 
 TEST(Search, PrunedEqualsExhaustiveForSeveralKAndQueries) {
   std::vector<Entry> entries = synthetic_entries(120);
-  std::size_t total_saved = 0;
+  std::size_t total_saved = 0, total_stopped = 0;
   for (std::size_t qi : {0u, 17u, 55u, 119u}) {
     // A query that is in the collection and one that is not.
     for (bool outside : {false, true}) {
@@ -146,10 +146,13 @@ TEST(Search, PrunedEqualsExhaustiveForSeveralKAndQueries) {
           EXPECT_DOUBLE_EQ(pruned.hits[0].similarity, 1.0);
         }
         total_saved += pruned.saved;
+        total_stopped += pruned.stopped;
+        EXPECT_LE(pruned.stopped, pruned.comparisons);
       }
     }
   }
   EXPECT_GT(total_saved, 0u);
+  EXPECT_GT(total_stopped, 0u);  // comparisons stopped by the running bound, results unchanged
 }
 
 TEST(TopK, TiesAreOrderedByNameAndBoundsStopEarly) {

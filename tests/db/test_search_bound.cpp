@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -131,6 +132,81 @@ TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
   for (std::size_t i = 0; i < mrgs.size(); ++i)
     for (std::size_t j = i + 1; j < mrgs.size(); j += 3)
       expect_bounded(mrgs[i], mrgs[j], variants, scratch, "s" + std::to_string(i) + " vs s" + std::to_string(j));
+}
+
+// The running bound of match/running_bound.h (similarity_bounded): never
+// below the final SIM at any step, never stops a match whose SIM reaches the
+// threshold, and returns SIM bit for bit when it does not stop. Counts the
+// stops with a threshold above SIM into `stops`.
+void expect_running_bound(const Mrg& r, const Mrg& s, const std::vector<MatchOptions>& variants, MatchScratch& scratch,
+                          const std::string& label, std::size_t& stops) {
+  const PreparedMrg pr(r), ps(s);
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const MatchOptions& o = variants[v];
+    const double sim = similarity(pr, ps, o, scratch);
+    bool stopped = true;
+    double lowest = 0;
+    const double tracked =
+        similarity_bounded(pr, ps, o, scratch, -std::numeric_limits<double>::infinity(), &stopped, &lowest);
+    ASSERT_EQ(tracked, sim) << label << ", options variant " << v;
+    ASSERT_FALSE(stopped);
+    if (o.unpack_removed) {
+      ASSERT_EQ(lowest, std::numeric_limits<double>::infinity());  // no running bound with it
+      continue;
+    }
+    ASSERT_GE(lowest + 1e-12, sim) << label << ", options variant " << v;
+    // A threshold at SIM (less the rounding allowance) never stops the match.
+    ASSERT_EQ(similarity_bounded(pr, ps, o, scratch, sim - 1e-12, &stopped), sim) << label << ", variant " << v;
+    ASSERT_FALSE(stopped) << label << ", options variant " << v;
+    // Above SIM it may stop, with a value in [SIM, threshold).
+    for (double above : {1e-3, 0.05, 0.3}) {
+      const double value = similarity_bounded(pr, ps, o, scratch, sim + above, &stopped);
+      if (stopped) {
+        ++stops;
+        ASSERT_LT(value, sim + above) << label << ", options variant " << v;
+        ASSERT_GE(value + 1e-12, sim) << label << ", options variant " << v;
+      } else {
+        ASSERT_EQ(value, sim) << label << ", options variant " << v;
+      }
+    }
+  }
+}
+
+TEST(RunningBound, NeverBelowSimOnRandomPairs) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  const auto pairs = random_pairs(1200);
+  std::size_t stops = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    expect_running_bound(pairs[p].first, pairs[p].second, variants, scratch, "random pair " + std::to_string(p), stops);
+  EXPECT_GT(stops, 1000u);  // it does stop matches
+}
+
+TEST(RunningBound, NeverBelowSimOnRandomPairsWithAreaBins) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  const auto pairs = random_pairs(600);
+  std::size_t stops = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::uint32_t bins = 2 + static_cast<std::uint32_t>(p % 6);
+    const Mrg r = with_bins(pairs[p].first, bins, p, p + 7, 0.0);
+    const Mrg s = with_bins(pairs[p].second, bins, p, p + 9, p % 3 == 0 ? 1.0 : 0.3);
+    expect_running_bound(r, s, variants, scratch, "random pair with bins " + std::to_string(p), stops);
+  }
+  EXPECT_GT(stops, 500u);
+}
+
+TEST(RunningBound, NeverBelowSimOnGeneratedPairs) {
+  const std::vector<MatchOptions> variants = option_variants();
+  MatchScratch scratch;
+  std::vector<Mrg> mrgs;
+  for (std::uint64_t i = 0; i < 60; ++i) mrgs.push_back(synthetic_mrg(i));
+  std::size_t stops = 0;
+  for (std::size_t i = 0; i < mrgs.size(); ++i)
+    for (std::size_t j = i + 1; j < mrgs.size(); j += 3)
+      expect_running_bound(mrgs[i], mrgs[j], variants, scratch, "s" + std::to_string(i) + " vs s" + std::to_string(j),
+                           stops);
+  EXPECT_GT(stops, 100u);
 }
 
 }  // namespace

@@ -1,0 +1,179 @@
+#include "match/running_bound.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace topomatch {
+
+namespace {
+
+constexpr std::uint32_t k_out = PreparedMrg::none;
+
+std::uint32_t cell_key(std::uint32_t level, std::uint32_t range) { return (1u << level) - 1 + range; }
+
+}  // namespace
+
+void RunningBound::reset(const PreparedMrg& g0, const PreparedMrg& g1, const MatchOptions& o) {
+  assert(!o.unpack_removed);
+  mrg_[0] = &g0;
+  mrg_[1] = &g1;
+  drift_ = o.drift_credit;
+  bins_ = g0.bin_count() == g1.bin_count() && o.bin_weight > 0 ? g0.bin_count() : 0;
+  nc_ = 2 + bins_;
+  weight_.assign(nc_, o.w * o.bin_weight);
+  weight_[0] = bins_ > 0 ? o.w * (1 - o.bin_weight) : o.w;
+  weight_[1] = 1 - o.w;
+  levels_ = std::max(g0.rnum(), g1.rnum());
+  cells_ = (1u << levels_) - 1;
+  bucket_level_.clear();
+  for (std::uint32_t level = 0; level < levels_; ++level) bucket_level_.resize(cell_key(level + 1, 0), level);
+  for (std::uint32_t t = 0; t < 2; ++t) {
+    amount_[t].assign(std::size_t{cells_} * nc_, 0.0);
+    count_[t].assign(cells_, 0);
+    total_[t].assign(std::size_t{levels_} * nc_, 0.0);
+  }
+  level_value_.assign(levels_, 0.0);
+  dirty_.assign(levels_, 1);
+  // Every node into its pool, then the pools' contributions (as move() would
+  // keep them, summed once).
+  for (std::uint32_t t = 0; t < 2; ++t) {
+    const PreparedMrg& g = *mrg_[t];
+    where_[t].resize(g.node_count());
+    for (std::uint32_t i = 0; i < g.node_count(); ++i) {
+      const std::uint32_t cell = cell_key(g.level(i), g.range(i));
+      where_[t][i] = cell;
+      double* mine = amount_[t].data() + std::size_t{cell} * nc_;
+      mine[0] += g.attr(i).a;
+      mine[1] += g.attr(i).l;
+      for (std::uint32_t b = 0; b < bins_; ++b) mine[2 + b] += g.bins(i)[b];
+      ++count_[t][cell];
+    }
+  }
+  open_ = 0;
+  for (std::uint32_t cell = 0; cell < cells_; ++cell) {
+    if (!drift_) {
+      open_ += contribution(cell);
+      continue;
+    }
+    for (std::uint32_t t = 0; t < 2; ++t) {
+      if (count_[1 - t][cell] == 0) continue;
+      double* own_total = total_[t].data() + std::size_t{bucket_level_[cell]} * nc_;
+      const double* mine = amount_[t].data() + std::size_t{cell} * nc_;
+      for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += mine[c];
+    }
+  }
+}
+
+const double* RunningBound::amounts_of(std::uint32_t t, std::uint32_t i) {
+  const PreparedMrg& g = *mrg_[t];
+  if (node_.size() < nc_) node_.resize(nc_);
+  node_[0] = g.attr(i).a;
+  node_[1] = g.attr(i).l;
+  if (bins_ > 0) std::copy_n(g.bins(i).data(), bins_, node_.data() + 2);
+  return node_.data();
+}
+
+void RunningBound::ensure_bucket(std::uint32_t bucket, std::uint32_t level) {
+  if (bucket >= bucket_level_.size()) {
+    bucket_level_.resize(bucket + 1, 0);
+    for (std::uint32_t t = 0; t < 2; ++t) {
+      amount_[t].resize(std::size_t{bucket + 1} * nc_, 0.0);
+      count_[t].resize(bucket + 1, 0);
+    }
+  }
+  bucket_level_[bucket] = level;
+}
+
+double RunningBound::contribution(std::uint32_t bucket) const {
+  const double* x = amount_[0].data() + std::size_t{bucket} * nc_;
+  const double* y = amount_[1].data() + std::size_t{bucket} * nc_;
+  double v = 0;
+  for (std::uint32_t c = 0; c < nc_; ++c) v += weight_[c] * std::min(x[c], y[c]);
+  return v;
+}
+
+// Adds (sign 1) or takes out (sign -1) node i of side t to or from `bucket`,
+// keeping open_ (without the drift credit) or the totals T (with it) exact.
+void RunningBound::move(std::uint32_t t, std::uint32_t bucket, std::uint32_t i, double sign) {
+  const double* x = amounts_of(t, i);
+  double* mine = amount_[t].data() + std::size_t{bucket} * nc_;
+  if (!drift_) {
+    const double* theirs = amount_[1 - t].data() + std::size_t{bucket} * nc_;
+    double change = 0;
+    for (std::uint32_t c = 0; c < nc_; ++c) {
+      const double before = std::min(mine[c], theirs[c]);
+      mine[c] += sign * x[c];
+      change += weight_[c] * (std::min(mine[c], theirs[c]) - before);
+    }
+    count_[t][bucket] += sign > 0 ? 1u : -1u;
+    open_ += change;
+    return;
+  }
+  const std::uint32_t level = bucket_level_[bucket];
+  double* own_total = total_[t].data() + std::size_t{level} * nc_;
+  if (count_[1 - t][bucket] > 0)  // this node counts in T_t
+    for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += sign * x[c];
+  std::uint32_t& n = count_[t][bucket];
+  const bool had = n > 0;
+  n += sign > 0 ? 1u : -1u;
+  if (had != (n > 0)) {  // the other side's nodes here start or stop counting
+    double* other_total = total_[1 - t].data() + std::size_t{level} * nc_;
+    const double* theirs = amount_[1 - t].data() + std::size_t{bucket} * nc_;
+    const double f = n > 0 ? 1.0 : -1.0;
+    for (std::uint32_t c = 0; c < nc_; ++c) other_total[c] += f * theirs[c];
+  }
+  for (std::uint32_t c = 0; c < nc_; ++c) mine[c] += sign * x[c];
+  dirty_[level] = 1;
+}
+
+void RunningBound::enter(std::uint32_t t, std::uint32_t i, std::uint32_t anchor) {
+  const PreparedMrg& g = *mrg_[t];
+  const std::uint32_t bucket = anchor == PreparedMrg::none ? cells_ : cells_ + 1 + 2 * anchor + (g.range(i) & 1u);
+  ensure_bucket(bucket, g.level(i));
+  move(t, where_[t][i], i, -1);
+  where_[t][i] = bucket;
+  move(t, bucket, i, 1);
+}
+
+void RunningBound::matched(std::uint32_t t, std::uint32_t i) {
+  if (drift_) {  // it counts in T_t for good
+    const double* x = amounts_of(t, i);
+    double* own_total = total_[t].data() + std::size_t{mrg_[t]->level(i)} * nc_;
+    for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += x[c];
+  }
+  move(t, where_[t][i], i, -1);
+  where_[t][i] = k_out;
+}
+
+void RunningBound::removed(std::uint32_t t, std::uint32_t i) {
+  const PreparedMrg& g = *mrg_[t];
+  walk_.assign(1, i);
+  while (!walk_.empty()) {
+    const std::uint32_t x = walk_.back();
+    walk_.pop_back();
+    if (where_[t][x] != k_out) {
+      move(t, where_[t][x], x, -1);
+      where_[t][x] = k_out;
+    }
+    for (std::uint32_t c : g.children(x)) walk_.push_back(c);
+  }
+}
+
+double RunningBound::value(double matched_total) {
+  if (!drift_) return matched_total + open_;
+  double v = 0;
+  for (std::uint32_t level = 0; level < levels_; ++level) {
+    if (dirty_[level]) {
+      const double* x = total_[0].data() + std::size_t{level} * nc_;
+      const double* y = total_[1].data() + std::size_t{level} * nc_;
+      double s = 0;
+      for (std::uint32_t c = 0; c < nc_; ++c) s += weight_[c] * std::min(x[c], y[c]);
+      level_value_[level] = s;
+      dirty_[level] = 0;
+    }
+    v += level_value_[level];
+  }
+  return v;
+}
+
+}  // namespace topomatch
