@@ -8,7 +8,10 @@
 //   bench_prune DATABASE [--preset paper|topomatch] [-k 10]
 
 #include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+
+#include <atomic>
 
 #include <cstdio>
 #include <cstring>
@@ -53,7 +56,8 @@ int main(int argc, char** argv) {
   const double matrix_ms = watch.lap();
   MatchOptions areas_only = options;
   areas_only.bin_weight = 0;
-  std::size_t violations = 0, mismatches = 0, old_comparisons = 0, new_comparisons = 0;
+  std::size_t violations = 0, mismatches = 0, old_comparisons = 0, new_comparisons = 0, stopped = 0;
+  double to_end_ms = 0, stopping_ms = 0;
   double old_gap = 0, new_gap = 0;
   for (std::size_t q = 0; q < n; ++q) {
     std::vector<const std::string*> names;
@@ -78,6 +82,29 @@ int main(int argc, char** argv) {
       if (full.hits[t].entry != with_new.hits[t].entry || full.hits[t].entry != with_old.hits[t].entry) ++mismatches;
     old_comparisons += with_old.comparisons;
     new_comparisons += with_new.comparisons;
+    // The same search matching for real, each comparison run to the end or
+    // stopped by the running bound (similarity_bounded) below the k-th found.
+    tbb::enumerable_thread_specific<MatchScratch> scratches;
+    Stopwatch timed;
+    const SearchResult to_end = top_k(
+        names, new_bounds,
+        [&](std::size_t t) { return similarity(prepared[q], prepared[ids[t]], options, scratches.local()); }, k, 16);
+    to_end_ms += timed.lap();
+    std::atomic<std::size_t> stops{0};
+    const SearchResult stopping = top_k(names, new_bounds, ThresholdSimilarity([&](std::size_t t, double threshold) {
+                                          bool stop = false;
+                                          const double v = similarity_bounded(prepared[q], prepared[ids[t]], options,
+                                                                              scratches.local(), threshold, &stop);
+                                          if (stop) ++stops;
+                                          return v;
+                                        }),
+                                        k, 16);
+    stopping_ms += timed.lap();
+    stopped += stops.load();
+    for (std::size_t t = 0; t < full.hits.size(); ++t)
+      if (to_end.hits[t].entry != full.hits[t].entry || stopping.hits[t].entry != full.hits[t].entry ||
+          stopping.hits[t].similarity != to_end.hits[t].similarity || stopping.comparisons != with_new.comparisons)
+        ++mismatches;
   }
   const double queries = double(n), others = double(n - 1);
   double held = 0, packed = 0;
@@ -108,6 +135,11 @@ int main(int argc, char** argv) {
                           new_comparisons / queries, n - 1, 100 * (1 - new_comparisons / queries / others),
                           new_gap / (queries * others))
                   .c_str());
+  std::printf("%s", fmt::format("searches matching for real (2 threads): {:.1f} ms per query with every comparison "
+                                "run to the end, {:.1f} ms with {:.1f} of the {:.1f} stopped by the running bound\n",
+                                to_end_ms / queries, stopping_ms / queries, double(stopped) / queries,
+                                new_comparisons / queries)
+                        .c_str());
   std::printf(
       "%s",
       fmt::format("pairs with bound < SIM: {}; top-k different from exhaustive: {}\n", violations, mismatches).c_str());
