@@ -45,7 +45,7 @@
 // min(1, .) never raises SIM above the bound. The bound is updated with each
 // move (O(components)); the rounding of these running sums is many orders of
 // magnitude below the search's 1e-9 allowance (db/search.h). Tests:
-// MatchRunningBound.* (tests/match/test_running_bound.cpp).
+// RunningBound.* (tests/db/test_search_bound.cpp).
 
 #include <cstdint>
 #include <vector>
