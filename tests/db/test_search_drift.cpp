@@ -65,6 +65,7 @@ TEST(DriftSearch, BoundIsAtLeastSim) {
 
 TEST(DriftSearch, PrunedEqualsExhaustive) {
   const Models m = models_of(80);
+  std::size_t stopped = 0;  // comparisons stopped by the running bound (its drift form)
   for (std::size_t qi : {0u, 31u, 79u}) {
     Query q;
     q.mrg = m.mrgs[qi];
@@ -80,12 +81,14 @@ TEST(DriftSearch, PrunedEqualsExhaustive) {
       so.prune = true;
       const SearchResult pruned = search(q, m.entries, Descriptor::mrg, so);
       ASSERT_EQ(pruned.hits.size(), k);
+      stopped += pruned.stopped;
       for (std::size_t r = 0; r < k; ++r) {
         EXPECT_EQ(pruned.hits[r].entry, full.hits[r].entry) << "query " << qi << " k " << k << " rank " << r;
         EXPECT_EQ(pruned.hits[r].similarity, full.hits[r].similarity);
       }
     }
   }
+  EXPECT_GT(stopped, 0u);
 }
 
 }  // namespace
