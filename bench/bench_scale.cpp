@@ -6,8 +6,8 @@
 //
 //   bench_scale [--distinct D] [--queries Q] [--preset P] [N...]   (default 1000
 //                               10000 100000, 40 queries, the paper preset's
-//                               matching options; with D, entries beyond the
-//                               first D are copies of them)
+//                               matching options and level count (rnum); with
+//                               D, entries beyond the first D are copies of them)
 //   bench_scale --db FILE N [D] writes a database of N synthetic models (D
 //                               distinct MRGs, default N) with its search index,
 //                               then times loading its entries, with and
@@ -44,13 +44,16 @@ double rss_bytes() {
   return resident * double(::sysconf(_SC_PAGESIZE));
 }
 
+// The synthetic MRGs' options: --preset sets their rnum to the preset's.
+SyntheticMrgOptions synthetic;
+
 void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOptions& match) {
   const double rss_before = rss_bytes();
   Stopwatch watch;
   std::vector<Entry> entries(n);
   tbb::parallel_for(std::size_t(0), std::min(n, distinct), [&](std::size_t i) {
     const std::string name = "s" + std::to_string(i);
-    entries[i] = make_entry(name, "/synthetic/" + name, synthetic_mrg(i));
+    entries[i] = make_entry(name, "/synthetic/" + name, synthetic_mrg(i, synthetic));
   });
   // Beyond `distinct`, copies (own bytes, own names) of the first MRGs.
   for (std::size_t i = distinct; i < n; ++i) {
@@ -72,7 +75,7 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOp
   std::vector<SearchResult> exact(queries);
   for (std::size_t q = 0; q < queries; ++q) {
     Query& query = query_list[q];
-    query.mrg.emplace(synthetic_mrg(std::max(n, distinct) + q));  // not in the collection
+    query.mrg.emplace(synthetic_mrg(std::max(n, distinct) + q, synthetic));  // not in the collection
     query.sums = range_sums(*query.mrg);
     Stopwatch t;
     SearchOptions options;
@@ -169,7 +172,9 @@ int main(int argc, char** argv) {
     else sizes.push_back(std::stoul(argv[i]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 100000};
-  std::printf("matching options of the %s preset\n", preset.c_str());
-  for (std::size_t n : sizes) run(n, distinct, queries, preset_configuration(preset).match);
+  const Configuration config = preset_configuration(preset);
+  synthetic.rnum = config.pipeline.rnum;
+  std::printf("matching options and rnum (%u) of the %s preset\n", synthetic.rnum, preset.c_str());
+  for (std::size_t n : sizes) run(n, distinct, queries, config.match);
   return 0;
 }
