@@ -281,11 +281,8 @@ TEST(Articulated, SameSeedSameBytesOtherSeedOtherPoses) {
   EXPECT_EQ(make_articulated_collection(more).shapes[3].mesh.positions, x.shapes[2].mesh.positions);
 }
 
-TEST(Articulated, SameCollectionOnOneThread) {
-  ArticulatedOptions o;
-  o.poses_per_class = 2;
-  o.tessellations = 2;
-  o.detail = 0.5;
+// The collection of `o` built again on one thread has the same meshes.
+void expect_same_on_one_thread(const ArticulatedOptions& o) {
   const ArticulatedCollection parallel = make_articulated_collection(o);
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   const ArticulatedCollection serial = make_articulated_collection(o);
@@ -294,6 +291,14 @@ TEST(Articulated, SameCollectionOnOneThread) {
     EXPECT_EQ(serial.shapes[i].mesh.positions, parallel.shapes[i].mesh.positions) << i;
     EXPECT_EQ(serial.shapes[i].mesh.triangles, parallel.shapes[i].mesh.triangles) << i;
   }
+}
+
+TEST(Articulated, SameCollectionOnOneThread) {
+  ArticulatedOptions o;
+  o.poses_per_class = 2;
+  o.tessellations = 2;
+  o.detail = 0.5;
+  expect_same_on_one_thread(o);
 }
 
 // The characters of "all" that share a topology with a basic one: every
@@ -441,14 +446,7 @@ TEST(Articulated, HolesAndNoiseAreTheSameOnOneThread) {
   o.hole_size = 0.01;
   o.noise = 0.05;
   o.pose_scale = 1.6;
-  const ArticulatedCollection parallel = make_articulated_collection(o);
-  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  const ArticulatedCollection serial = make_articulated_collection(o);
-  ASSERT_EQ(serial.shapes.size(), parallel.shapes.size());
-  for (std::size_t i = 0; i < serial.shapes.size(); ++i) {
-    EXPECT_EQ(serial.shapes[i].mesh.positions, parallel.shapes[i].mesh.positions) << i;
-    EXPECT_EQ(serial.shapes[i].mesh.triangles, parallel.shapes[i].mesh.triangles) << i;
-  }
+  expect_same_on_one_thread(o);
 }
 
 TEST(Articulated, BadOptions) {
