@@ -15,7 +15,7 @@
 //     --matched-adjacency  --labels every_path|in_nlist|one_step|prefer|none
 //     --unpack-removed  --drift-credit  --drift-reach R  --drift-wide-from L  --drift-either-edge
 //     -w W  --no-boundary-sets   (matching)
-//     --rnum R  --area-bins B                       (MRG construction; other caches per setting)
+//     --rnum R  --area-bins B  --fill-holes X       (MRG construction; other caches per setting)
 //   TOPOMATCH_MRG_CACHE=folder   load/save the built MRGs there (<name>.tmrg)
 
 #include <fmt/format.h>
@@ -155,6 +155,7 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--drift-either-edge") a.options.drift_either_edge = true;
     else if (s == "--area-bins") a.pipeline.area_bins = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--rnum") a.pipeline.rnum = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (s == "--fill-holes") a.pipeline.fill_holes = std::stod(next());
     else if (s == "--preset") next();
     else if (s == "--descriptor") {
       if (next() != "d2") throw InputError("--descriptor: only d2 (the MRG is the default)");
@@ -163,8 +164,9 @@ Args parse_args(int argc, char** argv) {
     else positional.push_back(s);
     if (s.starts_with("-") && s != "--classes")
       a.label += (a.label.empty() ? "" : " ") + s +
-                 (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--bin-weight" ||
-                          s == "--drift-reach" || s == "--drift-wide-from" || s == "--preset" || s == "--descriptor"
+                 (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--fill-holes" ||
+                          s == "--bin-weight" || s == "--drift-reach" || s == "--drift-wide-from" || s == "--preset" ||
+                          s == "--descriptor"
                       ? " " + std::string(argv[i])
                       : "");
   }

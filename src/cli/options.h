@@ -29,7 +29,7 @@ PresetBinding& preset_binding(CLI::App& cmd);
 Configuration configuration_of(CLI::App& cmd, const PipelineOptions& pipeline, const MatchOptions& match);
 
 /// Adds --rnum, --base-radius, --no-resample, --resample-factor, --no-shortcuts,
-/// --denoise, --area-bins, each defaulting to the default preset's value and
+/// --denoise, --fill-holes, --area-bins, each defaulting to the default preset's value and
 /// bound to --preset (preset_binding). Other fields of `options` are kept.
 void add_pipeline_flags(CLI::App& cmd, PipelineOptions& options);
 

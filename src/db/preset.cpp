@@ -36,6 +36,7 @@ Configuration preset_configuration(std::string_view name) {
   if (name == "paper") return c;
   if (name == default_preset) {
     c.pipeline.rnum = 6;  // 32 finest ranges: measured better on both collections (docs/matching.md section 13)
+    c.pipeline.fill_holes = 0.05;  // holes whose patch is up to 5 % of the area (docs/preprocessing.md)
     c.pipeline.area_bins = 7;
     c.match.bin_weight = 0.5;
     c.match.matched_adjacency = true;

@@ -28,7 +28,8 @@ inline constexpr std::string_view default_preset = "topomatch";
 std::vector<std::string> preset_names();
 
 /// The configuration of a preset: "paper" gives PipelineOptions{} and
-/// MatchOptions{}; "topomatch" builds 6 levels instead of 7 (rnum 6) and adds 7
+/// MatchOptions{}; "topomatch" closes holes of up to 5 % of the area
+/// (fill_holes), builds 6 levels instead of 7 (rnum 6) and adds 7
 /// curvature area bins (section 7) compared
 /// with bin weight 0.5, matched adjacency, no MLIST rule and the drift credit
 /// with a reach of 1/64 of mu_n, across two ranges at the finest level (6;

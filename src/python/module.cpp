@@ -114,7 +114,7 @@ void register_model(py::module_& m) {
       py::arg("mesh"), py::arg("faces") = py::none(), py::arg("options") = py::none(),
       "The MRG of a mesh file, of (V, F), or of V and F given apart, built with the preset `preset` "
       "(default 'topomatch') and the MRG settings given in `options` or as keywords (rnum, base_radius_factor, "
-      "resample, resample_factor, shortcut_edges, denoise, area_bins, max_resampled_vertices).");
+      "resample, resample_factor, shortcut_edges, denoise, fill_holes, area_bins, max_resampled_vertices).");
   m.def(
       "load_model",
       [](const py::object& path, const py::object& options, const py::kwargs& kwargs) {

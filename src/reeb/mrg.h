@@ -97,6 +97,10 @@ struct MrgParams {
   /// Denoising before resampling (not in the paper, 0 = off): curvature flow
   /// with length scale denoise * r (mesh/smooth.h, docs/preprocessing.md).
   double denoise = 0.0;
+  /// Closing small holes after cleaning (not in the paper, 0 = off): every
+  /// boundary loop whose closing patch has at most fill_holes * area(S) is
+  /// closed (mesh/holes.h, docs/preprocessing.md).
+  double fill_holes = 0.0;
   /// Section 7 (further attributes, not in the paper's experiments): a(m)
   /// split into this many bins of scaled mean curvature (reeb/area_bins.h,
   /// Mrg::area_bins); 0 = off, at most max_area_bins.

@@ -249,6 +249,7 @@ std::uint32_t recorded_since(std::string_view key) {
   if (key == "denoise") return 2;
   if (key == "area_bins") return 3;
   if (key == "scalar_function" || key == "height_axis") return 4;
+  if (key == "fill_holes") return 5;
   return 1;
 }
 
@@ -261,6 +262,8 @@ template <class Fail>
 void check_recorded_params(const MrgParams& p, Fail&& fail) {
   if (p.rnum < 1 || p.rnum > max_rnum) fail(fmt::format("rnum {} not in [1, {}]", p.rnum, max_rnum));
   if (!(p.denoise >= 0) || !std::isfinite(p.denoise)) fail(fmt::format("denoise {} is not finite and >= 0", p.denoise));
+  if (!(p.fill_holes >= 0) || !std::isfinite(p.fill_holes))
+    fail(fmt::format("fill_holes {} is not finite and >= 0", p.fill_holes));
   if (p.area_bins > max_area_bins) fail(fmt::format("area_bins {} not in [0, {}]", p.area_bins, max_area_bins));
 }
 
@@ -296,6 +299,7 @@ void write_params(Writer& w, const MrgParams& p) {
   w.u32(static_cast<std::uint32_t>(p.scalar_function));
   for (double x : p.height_axis) w.f64(x);
   w.u32(attribute_set(p));
+  w.f64(p.fill_holes);
 }
 
 void read_params(Reader& in, std::uint32_t version, MrgParams& p) {
@@ -312,6 +316,9 @@ void read_params(Reader& in, std::uint32_t version, MrgParams& p) {
   p.scalar_function = static_cast<ScalarFunction>(in.u32("scalar_function"));  // known ones: validate_mrg
   for (double& x : p.height_axis) x = in.f64("height_axis");
   check_attribute_set(in.u32("attributes"), p, fail);
+  if (version < 5) return;
+  p.fill_holes = in.f64("fill_holes");
+  check_recorded_params(p, fail);
 }
 
 // ---- binary sections --------------------------------------------------------
@@ -484,6 +491,8 @@ nlohmann::ordered_json mrg_params_to_json(const MrgParams& p) {
       if (p.scalar_function == ScalarFunction::mu) return;  // absent means mu (and the outputs of mu stay as they were)
       if constexpr (std::is_same_v<T, ScalarFunction>) j[std::string(spec.json)] = param_to_text(field);
       else j[std::string(spec.json)] = field;
+    } else if (spec.json == "fill_holes" && p.fill_holes == 0) {
+      return;  // absent means off, so the outputs of the paper's pipeline stay as they were
     } else {
       j[std::string(spec.json)] = field;
     }
@@ -598,7 +607,7 @@ MrgParams mrg_params_from_json(const nlohmann::ordered_json& params, std::uint32
   MrgParams p;
   for_each_param(p, [&](const ParamSpec& spec, auto& field) {
     const std::string key(spec.json);
-    const bool required = recorded_since(key) <= version && !is_text_key(key);
+    const bool required = recorded_since(key) <= version && !is_text_key(key) && key != "fill_holes";
     if (required || params.contains(key)) read_json_param(r, params, key, field);
   });
   if (p.scalar_function == ScalarFunction::height && !params.contains("height_axis"))

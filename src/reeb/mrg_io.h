@@ -21,11 +21,12 @@ namespace topomatch {
 /// params.denoise after shortcut_edges; version 3 params.area_bins after
 /// denoise and, when it is not 0, Mrg::area_bins after the cross edges;
 /// version 4 the choices of section 7 after area_bins: params.scalar_function,
-/// params.height_axis and the attribute set (attribute_set, AttributeBit).
-/// decode_mrg also reads versions 1 (denoise 0), 2 (area_bins 0) and 3 (mu,
-/// attributes a and l, and the bins if area_bins > 0). The JSON format has the
+/// params.height_axis and the attribute set (attribute_set, AttributeBit);
+/// version 5 params.fill_holes after the attribute set. decode_mrg also reads
+/// versions 1 (denoise 0), 2 (area_bins 0), 3 (mu, attributes a and l, and
+/// the bins if area_bins > 0) and 4 (fill_holes 0). The JSON format has the
 /// same versions.
-inline constexpr std::uint32_t mrg_format_version = 4;
+inline constexpr std::uint32_t mrg_format_version = 5;
 
 /// The 8 bytes every binary MRG file starts with.
 inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
@@ -36,16 +37,16 @@ inline constexpr std::string_view mrg_magic{"TMRG\r\n\x1a\n", 8};
 /// `mrg` fails validate_mrg.
 std::vector<std::byte> encode_mrg(const Mrg& mrg, bool with_parts = true);
 
-/// Inverse of encode_mrg (versions 1 to 4). Throws InputError("<what>: <reason>") on a wrong
-/// magic, unsupported version, a negative or non-finite denoise, checksum mismatch, truncation, a count larger
-/// than the remaining bytes, a scalar function or attribute this build does not know, an attribute set
-/// other than the parameters give, or any validate_mrg violation.
+/// Inverse of encode_mrg (versions 1 to 5). Throws InputError("<what>: <reason>") on a wrong
+/// magic, unsupported version, a negative or non-finite denoise or fill_holes, checksum mismatch, truncation, a count
+/// larger than the remaining bytes, a scalar function or attribute this build does not know, an attribute set other
+/// than the parameters give, or any validate_mrg violation.
 Mrg decode_mrg(std::span<const std::byte> bytes, const std::string& what = "MRG");
 
 /// MrgParams as the JSON object mrg_to_json writes under "params" (also used
 /// by `info --json`, JSON results' "made_with" and the database's meta):
 /// {"rnum", "base_radius_factor", "resample", "resample_factor",
-/// "shortcut_edges", "denoise", "area_bins"}, then "scalar_function" (a name)
+/// "shortcut_edges", "denoise", "fill_holes" (only when not 0), "area_bins"}, then "scalar_function" (a name)
 /// and "height_axis" ([x, y, z]) only when the scalar function is not mu, so
 /// that the outputs of the paper's function read as before.
 nlohmann::ordered_json mrg_params_to_json(const MrgParams& params);
@@ -54,7 +55,7 @@ nlohmann::ordered_json mrg_params_to_json(const MrgParams& params);
 /// `version`: the keys that version recorded are required, later ones are
 /// optional (absent: today's default, e.g. denoise 0 before version 2), an
 /// absent "scalar_function" is mu. Checks the ranges the readers check (rnum,
-/// denoise, area_bins) and the name of the scalar function; throws
+/// denoise, fill_holes, area_bins) and the name of the scalar function; throws
 /// InputError("<what>: <reason>").
 MrgParams mrg_params_from_json(const nlohmann::ordered_json& params, std::uint32_t version, const std::string& what);
 

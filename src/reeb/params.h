@@ -38,6 +38,10 @@ void for_each_param(Params& p, F&& f) {
   f(ParamSpec{"--denoise", "denoise", 0.0, 10.0,
               "Denoise before resampling (not in the paper): curvature flow with length scale X * r; 0 = off"},
     p.denoise);
+  f(ParamSpec{"--fill-holes", "fill_holes", 0.0, 1.0,
+              "Close holes whose patch has at most X of the surface area before geodesics (not in the paper); 0 = "
+              "off"},
+    p.fill_holes);
   f(ParamSpec{"--area-bins", "area_bins", 0, max_area_bins,
               "Split each R-node's area by this many octaves of mean curvature (section 7; 0 = off, the paper)"},
     p.area_bins);

@@ -11,6 +11,7 @@
 #include "mesh/clean.h"
 #include "mesh/components.h"
 #include "mesh/height.h"
+#include "mesh/holes.h"
 #include "mesh/io.h"
 #include "mesh/resample.h"
 #include "mesh/shortcut.h"
@@ -111,8 +112,13 @@ PipelineResult build(const TriMesh& raw, const PipelineOptions& options, StageTi
     result.input.triangles = std::move(cleaned.triangle_map);
     result.input.cleaned_triangles = static_cast<std::uint32_t>(cleaned.mesh.triangle_count());
   }
-  double radius = std::sqrt(options.base_radius_factor * stats.area);
   TriMesh mesh = std::move(cleaned.mesh);
+  double area = stats.area;
+  if (options.fill_holes > 0 && fill_small_holes(mesh, options.fill_holes * stats.area).filled > 0) {
+    area = surface_area(mesh);  // r of the closed surface
+    if (options.keep_parts) result.input.cleaned_triangles = static_cast<std::uint32_t>(mesh.triangle_count());
+  }
+  double radius = std::sqrt(options.base_radius_factor * area);
   if (options.denoise > 0) {
     stage("denoise");
     SmoothOptions smooth_options;

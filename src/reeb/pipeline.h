@@ -1,6 +1,6 @@
 #pragma once
 // The whole of paper sections 3 and 4 in one call: a mesh in, an MRG out.
-// load -> clean -> [denoise, an option] -> resample -> the scalar function
+// load -> clean -> [fill small holes, denoise: options] -> resample -> the scalar function
 // (short-cut edges, base vertices and mu; or the height of section 7) -> MRG.
 
 #include <cstdint>

@@ -246,13 +246,18 @@ TEST(Api, ParameterTableCoversEveryMrgParam) {
       EXPECT_LE(static_cast<double>(field), spec.max) << spec.json;
     }
   });
-  EXPECT_EQ(rows, 9u);
+  EXPECT_EQ(rows, 10u);
   EXPECT_EQ(text_rows, 2u);
-  // The scalar function and its axis are written only when it is not mu.
-  EXPECT_EQ(mrg_params_to_json(defaults).size(), rows - text_rows);
+  // The scalar function and its axis are written only when it is not mu,
+  // fill_holes only when it is not 0 (off, the paper's pipeline).
+  EXPECT_EQ(mrg_params_to_json(defaults).size(), rows - text_rows - 1);
+  MrgParams filled = defaults;
+  filled.fill_holes = 0.05;
+  EXPECT_EQ(mrg_params_to_json(filled).size(), rows - text_rows);
+  EXPECT_EQ(mrg_params_from_json(mrg_params_to_json(filled), mrg_format_version, "t"), filled);
   MrgParams height = defaults;
   height.scalar_function = ScalarFunction::height;
-  EXPECT_EQ(mrg_params_to_json(height).size(), rows);
+  EXPECT_EQ(mrg_params_to_json(height).size(), rows - 1);  // fill_holes 0
   EXPECT_EQ(mrg_params_from_json(mrg_params_to_json(height), mrg_format_version, "t"), height);
   EXPECT_EQ(mrg_params_from_json(mrg_params_to_json(defaults), mrg_format_version, "t"), defaults);
   EXPECT_NO_THROW(check_mrg_params(defaults));

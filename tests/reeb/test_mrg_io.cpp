@@ -100,8 +100,10 @@ void fix_crc(std::vector<std::byte>& b) {
 // Offsets of the layout in docs/mrg.md.
 constexpr std::size_t off_version = 8, off_flags = 12, off_rnum = 16, off_resample = 28, off_denoise = 38;
 constexpr std::size_t off_area_bins = 46, off_scalar_function = 50, off_height_axis = 54, off_attributes = 78;
+constexpr std::size_t off_fill_holes = 82;
 constexpr std::size_t v4_block = 32;  // scalar function, height axis, attribute set
-constexpr std::size_t off_levels = 154;
+constexpr std::size_t v5_block = 8;   // fill_holes
+constexpr std::size_t off_levels = 162;
 constexpr std::size_t off_node_count = off_levels + 4 * (rnum + 1);
 constexpr std::size_t off_nodes = off_node_count + 4;
 constexpr std::size_t node_size = 48;
@@ -127,9 +129,19 @@ TEST(MrgBinary, RoundTripIsBitExact) {
   EXPECT_LT(encode_mrg(mrg, false).size(), encode_mrg(mrg, true).size());
 }
 
-// Version 3 (before section 7's choices): the same layout without the 32
-// bytes at off_scalar_function, cut out of a version 4 encoding of mu.
+// Version 4 (before fill_holes): the same layout without the 8 bytes at
+// off_fill_holes, cut out of a version 5 encoding with fill_holes 0.
+std::vector<std::byte> as_version_4(std::vector<std::byte> bytes) {
+  bytes.erase(bytes.begin() + off_fill_holes, bytes.begin() + off_fill_holes + v5_block);
+  put_u32(bytes, off_version, 4);
+  fix_crc(bytes);
+  return bytes;
+}
+
+// Version 3 (before section 7's choices): the version 4 layout without the 32
+// bytes at off_scalar_function, for mu.
 std::vector<std::byte> as_version_3(std::vector<std::byte> bytes) {
+  bytes = as_version_4(std::move(bytes));
   bytes.erase(bytes.begin() + off_scalar_function, bytes.begin() + off_scalar_function + v4_block);
   put_u32(bytes, off_version, 3);
   fix_crc(bytes);
@@ -152,11 +164,11 @@ TEST(MrgBinary, ReadsVersion1WithDenoiseOff) {
   for (bool parts : {true, false}) {
     const auto v2 = encode_mrg(mrg, parts);
     const auto v1 = as_version_1(v2);
-    ASSERT_EQ(v1.size() + 12 + v4_block, v2.size());
+    ASSERT_EQ(v1.size() + 12 + v4_block + v5_block, v2.size());
     const Mrg read = decode_mrg(v1, "old.tmrg");
     expect_identical(mrg, read, parts);
     EXPECT_EQ(read.params.denoise, 0.0);
-    EXPECT_EQ(encode_mrg(read, parts), v2);  // written again as version 4
+    EXPECT_EQ(encode_mrg(read, parts), v2);  // written again as version 5
   }
   // A version 1 file with the denoise and area_bins bytes left in is rejected (12 unexpected bytes).
   auto bad = encode_mrg(mrg, false);
@@ -282,8 +294,8 @@ TEST(MrgBinary, LayoutMatchesDocumentation) {
   const Mrg mrg = sample_mrg();
   const auto bytes = encode_mrg(mrg, false);
   EXPECT_EQ(std::memcmp(bytes.data(), "TMRG\r\n\x1a\n", 8), 0);
-  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), 4u);
-  EXPECT_EQ(mrg_format_version, 4u);
+  EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_version]), 5u);
+  EXPECT_EQ(mrg_format_version, 5u);
   EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_scalar_function]), 0u);          // mu
   EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_height_axis + 16 + 7]), 0x3Fu);  // z of (0, 0, 1): 1.0
   EXPECT_EQ(static_cast<std::uint8_t>(bytes[off_attributes]), attribute_a | attribute_l);
@@ -319,9 +331,9 @@ TEST(MrgBinary, RejectsBadHeaderFields) {
   expect_rejected(bad, "wrong magic");
   for (bool crc : {false, true}) {
     bad = good;
-    put_u32(bad, off_version, 5);
+    put_u32(bad, off_version, 6);
     if (crc) fix_crc(bad);
-    expect_rejected(bad, "version 5");
+    expect_rejected(bad, "version 6");
   }
   for (double d : {-0.5, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     bad = good;
@@ -419,7 +431,7 @@ TEST(MrgJson, RoundTripIsBitExact) {
   for (bool parts : {true, false})
     for (int indent : {-1, 2}) expect_identical(mrg, mrg_from_json(mrg_to_json(mrg, parts, indent)), parts);
   const std::string text = mrg_to_json(mrg, false);
-  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":4,", 0), 0u) << text.substr(0, 60);
+  EXPECT_EQ(text.rfind("{\"format\":\"topomatch-mrg\",\"version\":5,", 0), 0u) << text.substr(0, 60);
   EXPECT_NE(text.find("\"area_bins\":0},\"attributes\":[\"a\",\"l\"],\"stats\""), std::string::npos) << text;
   EXPECT_EQ(text.find("\"parts\""), std::string::npos);
   EXPECT_NE(text.find("\"shortcut_edges\":true,\"denoise\":0.30000000000000004,\"area_bins\":0}"), std::string::npos)
@@ -429,7 +441,7 @@ TEST(MrgJson, RoundTripIsBitExact) {
 TEST(MrgJson, ReadsVersion1WithDenoiseOff) {
   Mrg mrg = sample_mrg();
   std::string text = mrg_to_json(mrg, true);
-  replace_once(text, "\"version\":4", "\"version\":1");
+  replace_once(text, "\"version\":5", "\"version\":1");
   replace_once(text, ",\"denoise\":0.30000000000000004,\"area_bins\":0", "");
   const Mrg read = mrg_from_json(text, "old.json");
   EXPECT_EQ(read.params.denoise, 0.0);
@@ -446,7 +458,7 @@ TEST(MrgJson, ReadsVersion1WithDenoiseOff) {
 TEST(MrgJson, ReadsVersion3AsMu) {
   const Mrg mrg = sample_mrg();
   std::string text = mrg_to_json(mrg, true);
-  replace_once(text, "\"version\":4", "\"version\":3");
+  replace_once(text, "\"version\":5", "\"version\":3");
   replace_once(text, "\"attributes\":[\"a\",\"l\"],", "");
   const Mrg read = mrg_from_json(text, "v3.json");
   expect_identical(mrg, read, true);
@@ -473,9 +485,9 @@ TEST(MrgJson, RejectsCorruptDocuments) {
     expect_json_rejected(good.substr(0, n), "truncated");
   const std::vector<std::pair<std::string, std::string>> edits = {
       {"\"format\":\"topomatch-mrg\"", "\"format\":\"something-else\""},
-      {"\"version\":4", "\"version\":5"},
-      {"\"version\":4", "\"version\":0"},
-      {"\"version\":4", "\"version\":\"4\""},
+      {"\"version\":5", "\"version\":6"},
+      {"\"version\":5", "\"version\":0"},
+      {"\"version\":5", "\"version\":\"5\""},
       {"\"attributes\":[\"a\",\"l\"]", "\"attributes\":[\"a\",\"l\",\"colour\"]"},
       {"\"attributes\":[\"a\",\"l\"]", "\"attributes\":[\"a\",\"l\",\"bins\"]"},
       {"\"attributes\":[\"a\",\"l\"]", "\"attributes\":[\"a\"]"},

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "common/error.h"
+#include "mesh/clean.h"
 #include "mesh/generate.h"
 #include "mesh/modify.h"
 #include "reeb/pipeline.h"
@@ -191,6 +192,45 @@ TEST(Pipeline, DenoiseBringsNoisyMuBackTowardsTheClean) {
   const double off = mean_mu_difference(limbs, noisy, 0.0), on = mean_mu_difference(limbs, noisy, 0.25);
   std::printf("mean |mu_n difference| clean vs noisy: %.4f without denoising, %.4f with 0.25\n", off, on);
   EXPECT_LT(on, 0.6 * off);
+}
+
+// Mean |mu_n difference| over the vertices `holed` keeps, between `closed`
+// and `holed` (the same vertices, some triangles removed) built with
+// `fill_holes`.
+double mean_mu_difference_with_holes(const TriMesh& closed, const TriMesh& holed, double fill_holes) {
+  PipelineOptions options;
+  options.resample = false;
+  options.fill_holes = fill_holes;
+  const PipelineResult a = build_mrg_from_mesh(closed, options), b = build_mrg_from_mesh(holed, options);
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < closed.vertex_count(); ++v) {
+    const std::uint32_t va = a.input.vertices[v], vb = b.input.vertices[v];
+    if (va == kDropped || vb == kDropped) continue;
+    sum += std::abs(a.mrg.vertex_mu_n[va] - b.mrg.vertex_mu_n[vb]);
+    ++count;
+  }
+  return sum / static_cast<double>(count);
+}
+
+TEST(Pipeline, ClosingHolesBringsMuBackTowardsTheClosedSurface) {
+  const TriMesh limbs = make_limbs(4);
+  // Three holes: the triangles within 0.08 of three vertices far apart.
+  TriMesh holed = limbs;
+  for (std::uint32_t centre : {0u, static_cast<std::uint32_t>(limbs.vertex_count() / 3),
+                               static_cast<std::uint32_t>(2 * limbs.vertex_count() / 3)})
+    std::erase_if(holed.triangles,
+                  [&](const Triangle& t) { return distance(limbs.positions[t[0]], limbs.positions[centre]) < 0.08; });
+  ASSERT_LT(holed.triangle_count(), limbs.triangle_count());
+  const double off = mean_mu_difference_with_holes(limbs, holed, 0.0);
+  const double on = mean_mu_difference_with_holes(limbs, holed, 0.05);
+  std::printf("mean |mu_n difference| closed vs holed: %.4f open, %.4f closed again\n", off, on);
+  EXPECT_LT(on, 0.5 * off);
+  PipelineOptions options;
+  options.fill_holes = 0.05;
+  EXPECT_EQ(build_mrg_from_mesh(holed, options).mrg.params.fill_holes, 0.05);
+  options.fill_holes = 1.5;
+  EXPECT_THROW(build_mrg_from_mesh(holed, options), InputError);
 }
 
 }  // namespace
