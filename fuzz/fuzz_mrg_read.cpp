@@ -16,9 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     topomatch::Mrg mrg = topomatch::decode_mrg(bytes, "fuzz");
     // Whatever is accepted must encode again to the same length, plus the
     // parameters older versions lack: version 1 input is written 8 (denoise)
-    // + 4 (area_bins) + 32 (scalar function, height axis, attributes) bytes
-    // longer, version 2 36 and version 3 32.
-    static constexpr std::size_t added_by_version[] = {0, 44, 36, 32, 0};
+    // + 4 (area_bins) + 32 (scalar function, height axis, attributes) + 8
+    // (fill_holes) bytes longer, version 2 44, version 3 40 and version 4 8.
+    static constexpr std::size_t added_by_version[] = {0, 52, 44, 40, 8, 0};
     static_assert(std::size(added_by_version) == topomatch::mrg_format_version + 1);
     const std::size_t added = added_by_version[data[8]];
     if (topomatch::encode_mrg(mrg, mrg.has_parts()).size() != size + added) __builtin_trap();
