@@ -36,16 +36,6 @@ const ArticulatedCollection& small_collection() {
   return c;
 }
 
-// Every directed edge once and its reverse once (closed, edge-manifold, oriented).
-bool closed_and_oriented(const TriMesh& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Triangle& t : m.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [e, count] : directed)
-    if (count != 1 || !directed.contains({e.second, e.first})) return false;
-  return true;
-}
-
 long euler_characteristic(const TriMesh& m) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
   for (const Triangle& t : m.triangles)
@@ -96,7 +86,7 @@ TEST(Articulated, EveryFigureIsOneClosedOrientedGenusZeroSurface) {
   for (std::size_t i = 0; i < c.shapes.size(); ++i) {
     const TriMesh& m = c.shapes[i].mesh;
     EXPECT_EQ(c.shapes[i].class_name, c.class_names[i / 4]);
-    EXPECT_TRUE(closed_and_oriented(m)) << i;
+    EXPECT_TRUE(testing::closed_and_oriented(m)) << i;
     EXPECT_EQ(euler_characteristic(m), 2) << i;
     EXPECT_EQ(connected_components(m).count, 1u) << i;
     EXPECT_GT(signed_volume(m), 0) << i;  // outward normals
@@ -323,7 +313,7 @@ TEST(Articulated, AllCharactersKeepTheBasicEightAndAreClosedSurfaces) {
   }
   for (std::size_t i = 8; i < all.shapes.size(); ++i) {
     const TriMesh& m = all.shapes[i].mesh;
-    EXPECT_TRUE(closed_and_oriented(m)) << names[i];
+    EXPECT_TRUE(testing::closed_and_oriented(m)) << names[i];
     EXPECT_EQ(euler_characteristic(m), 2) << names[i];
     EXPECT_EQ(connected_components(m).count, 1u) << names[i];
     EXPECT_GT(signed_volume(m), 0) << names[i];

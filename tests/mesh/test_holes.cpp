@@ -5,13 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
-#include <utility>
 
 #include "mesh/generate.h"
 #include "mesh/holes.h"
 #include "mesh/mesh.h"
+#include "testing/testing.h"
 
 namespace topomatch {
 namespace {
@@ -23,21 +22,11 @@ TriMesh without_patch(const TriMesh& m, const Vec3& centre, double radius) {
   return out;
 }
 
-// Every directed edge once and its reverse once over the used vertices.
-bool closed_and_oriented(const TriMesh& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Triangle& t : m.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [e, count] : directed)
-    if (count != 1 || !directed.contains({e.second, e.first})) return false;
-  return true;
-}
-
 TEST(Holes, TwoSmallHolesOfASphereAreClosedAndTheInputComesFirst) {
   const TriMesh sphere = make_icosphere(3);
   TriMesh holed = without_patch(without_patch(sphere, {0, 0, 1}, 0.2), {1, 0, 0}, 0.25);
   ASSERT_LT(holed.triangle_count(), sphere.triangle_count());
-  ASSERT_FALSE(closed_and_oriented(holed));
+  ASSERT_FALSE(testing::closed_and_oriented(holed));
   const TriMesh before = holed;
   const HoleFillResult r = fill_small_holes(holed, 0.05 * surface_area(sphere));
   EXPECT_EQ(r.filled, 2u);
@@ -45,7 +34,7 @@ TEST(Holes, TwoSmallHolesOfASphereAreClosedAndTheInputComesFirst) {
   EXPECT_EQ(holed.vertex_count(), before.vertex_count() + 2);
   EXPECT_TRUE(std::equal(before.positions.begin(), before.positions.end(), holed.positions.begin()));
   EXPECT_TRUE(std::equal(before.triangles.begin(), before.triangles.end(), holed.triangles.begin()));
-  EXPECT_TRUE(closed_and_oriented(holed));
+  EXPECT_TRUE(testing::closed_and_oriented(holed));
   // The fan over a small cap of the unit sphere: its area is close to the removed one.
   EXPECT_NEAR(surface_area(holed), surface_area(sphere), 0.02 * surface_area(sphere));
 }

@@ -1,7 +1,9 @@
 #include "testing/testing.h"
 
 #include <cstdlib>
+#include <map>
 #include <system_error>
+#include <utility>
 
 #include <unistd.h>
 
@@ -26,6 +28,15 @@ std::filesystem::path scratch_dir() {
   fs::remove_all(dir, ec);
   fs::create_directories(dir);
   return dir;
+}
+
+bool closed_and_oriented(const TriMesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  for (const auto& [e, count] : directed)
+    if (count != 1 || !directed.contains({e.second, e.first})) return false;
+  return true;
 }
 
 }  // namespace topomatch::testing

@@ -1,11 +1,13 @@
 #pragma once
-// Shared test helpers: where ../shared/data is, scratch folders.
+// Shared test helpers: where ../shared/data is, scratch folders, mesh checks.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <optional>
 #include <string>
+
+#include "mesh/mesh.h"
 
 namespace topomatch::testing {
 
@@ -15,6 +17,10 @@ std::optional<std::filesystem::path> shared_data_dir();
 
 /// A fresh, empty folder under the system temp dir, unique to this test.
 std::filesystem::path scratch_dir();
+
+/// True when every directed edge of m's triangles occurs once and its reverse
+/// once: closed, edge-manifold and consistently oriented over the used vertices.
+bool closed_and_oriented(const TriMesh& m);
 
 }  // namespace topomatch::testing
 
