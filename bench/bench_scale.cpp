@@ -2,9 +2,11 @@
 // every one a distinct MRG) held resident as the service holds them, then
 // queries that are not in the collection. Prints, per N: resident bytes per
 // entry (Entry::memory and the process's RSS growth), build time, search
-// latency p50/p99 over the queries (k = 10, exact), comparisons per query.
+// latency p50/p99 over the queries (k = 10, exact) and the process's CPU time
+// per query, comparisons per query and a digest of every hit (entry,
+// similarity bits) and comparison count, equal when two builds agree.
 //
-//   bench_scale [--distinct D] [--queries Q] [--preset P] [N...]   (default 1000
+//   bench_scale [--distinct D] [--queries Q] [--preset P] [--exact-only] [N...]   (default 1000
 //                               10000 100000, 40 queries, the paper preset's
 //                               matching options and level count (rnum); with
 //                               D, entries beyond the first D are copies of them)
@@ -19,6 +21,8 @@
 
 #include <unistd.h>
 
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +47,15 @@ double rss_bytes() {
   statm >> size >> resident;
   return resident * double(::sysconf(_SC_PAGESIZE));
 }
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / double(v.size());
+}
+
+// --exact-only: skip the approximate mode's runs.
+bool approximate = true;
 
 // The synthetic MRGs' options: --preset sets their rnum to the preset's.
 SyntheticMrgOptions synthetic;
@@ -69,31 +82,45 @@ void run(std::size_t n, std::size_t distinct, std::size_t queries, const MatchOp
     packed += double(e.mrg.memory());
     sums += double(e.sums.memory());
   }
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   double comparisons = 0, stopped = 0;
+  std::uint64_t digest = 0xcbf29ce484222325ull;  // FNV-1a of every hit and count
+  auto add = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) digest = (digest ^ ((v >> (8 * b)) & 0xff)) * 0x100000001b3ull;
+  };
   std::vector<Query> query_list(queries);
   std::vector<SearchResult> exact(queries);
   for (std::size_t q = 0; q < queries; ++q) {
     Query& query = query_list[q];
     query.mrg.emplace(synthetic_mrg(std::max(n, distinct) + q, synthetic));  // not in the collection
     query.sums = range_sums(*query.mrg);
-    Stopwatch t;
     SearchOptions options;
     options.match = match;
+    const double cpu = bench::process_ms();
+    Stopwatch t;
     exact[q] = search(query, entries, Descriptor::mrg, options);
     ms.push_back(t.lap());
+    cpu_ms.push_back(bench::process_ms() - cpu);
+    add(exact[q].comparisons);
+    for (const SearchHit& h : exact[q].hits) {
+      add(h.entry);
+      add(std::bit_cast<std::uint64_t>(h.similarity));
+    }
     comparisons += double(exact[q].comparisons);
     stopped += double(exact[q].stopped);
   }
   std::printf("%s",
               fmt::format("{:>8} entries ({} distinct): {:7.0f} B/entry held ({:.0f} packed MRG, {:.0f} range sums), "
                           "{:7.0f} B/entry RSS; built in {:.1f} s; search p50 {:.1f} ms, p99 {:.1f} ms, "
-                          "{:.0f} comparisons/query ({:.2f} %, {:.0f} stopped early)\n",
+                          "CPU p50 {:.1f} ms, mean {:.1f} ms; {:.0f} comparisons/query ({:.2f} %, {:.0f} stopped "
+                          "early); hits and counts {:016x}\n",
                           n, std::min(n, distinct), held / double(n), packed / double(n), sums / double(n),
                           rss_growth / double(n), build_ms / 1000, bench::quantile(ms, 0.5), bench::quantile(ms, 0.99),
-                          comparisons / double(queries), 100 * comparisons / double(queries) / double(n),
-                          stopped / double(queries))
+                          bench::quantile(cpu_ms, 0.5), mean(cpu_ms), comparisons / double(queries),
+                          100 * comparisons / double(queries) / double(n), stopped / double(queries), digest)
                   .c_str());
+  std::fflush(stdout);
+  if (!approximate) return;
   // The approximate mode: recall@10 of the first hits against the exact ones.
   for (std::size_t budget : {64u, 256u}) {
     std::vector<double> approx_ms;
@@ -169,6 +196,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--distinct" && i + 1 < argc) distinct = std::stoul(argv[++i]);
     else if (std::string(argv[i]) == "--queries" && i + 1 < argc) queries = std::stoul(argv[++i]);
     else if (std::string(argv[i]) == "--preset" && i + 1 < argc) preset = argv[++i];
+    else if (std::string(argv[i]) == "--exact-only") approximate = false;
     else sizes.push_back(std::stoul(argv[i]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 100000};

@@ -24,6 +24,14 @@ inline double thread_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
+/// CPU time of the whole process (every thread) in milliseconds: what a
+/// search costs on the machine, whatever else shares its cores.
+inline double process_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 /// Writes a database of `n` synthetic MRG rows ("s0", "s1", ... from
 /// fixtures/synthetic.h, paths /synthetic/NAME) at `path`, in one transaction.
 inline void write_synthetic_database(const std::filesystem::path& path, std::size_t n) {

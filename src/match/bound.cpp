@@ -358,8 +358,33 @@ double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, con
 
 QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : query_(query), options_(options) {
   flat_ = !options.drift_credit && is_dense(query);
-  if (!flat_) return;
+  flat_drift_ = options.drift_credit && is_dense(query) && !query.empty();
   bins_ = bins_of(query);
+  if (flat_drift_) {
+    // Every key of the query's levels; an entry with more is left to the general path.
+    keys_ = (2u << query.back().level) - 1;
+    const std::uint32_t nc = 2 + bins_;
+    by_component_.assign(std::size_t{nc} * keys_, 0.0);
+    for (std::size_t c = 0; c < query.size(); ++c) {
+      by_component_[c] = query[c].a;
+      by_component_[keys_ + c] = query[c].l;
+      for (std::uint32_t b = 0; b < bins_; ++b) by_component_[std::size_t{2 + b} * keys_ + c] = query[c].bins[b];
+    }
+    // add_windowed(s, r, term): the window of r (the query) over each key.
+    window_a_.assign(keys_, 0.0);
+    window_l_.assign(keys_, 0.0);
+    for (std::uint32_t key = 0; key < keys_; ++key) {
+      const auto level = static_cast<std::uint32_t>(std::bit_width(key + 1u)) - 1;
+      const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2;
+      const std::uint32_t band = band_of(level, options.drift_wide_from);
+      for (std::uint32_t k = key - std::min(band, key - first); k <= std::min(last, key + band); ++k) {
+        window_a_[key] += cell_term(ExactCells{query}, k, 0);
+        window_l_[key] += cell_term(ExactCells{query}, k, 1);
+      }
+    }
+    return;
+  }
+  if (!flat_) return;
   for (const RangeSum& cell : query) {
     a_.push_back(cell.a);
     l_.push_back(cell.l);
@@ -367,8 +392,68 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
   }
 }
 
+// drift_credit_bound(ExactCells{query}, CompactCells{s}) on flat arrays:
+// drift_bound's windowed sums, then drift_transport_bound's transports, each
+// value added in the same order (a missing cell adds +0, which changes no
+// sum of values >= 0).
+double QueryBound::drift(const CompactRangeSums& s) const {
+  const std::uint32_t bins = compared_bins(bins_, s.bin_count(), options_);
+  const std::uint32_t wide_from = options_.drift_wide_from;
+  const auto n = static_cast<std::uint32_t>(s.cell_count());
+  // The entry's a, l and compared bins, component-major over the keys.
+  thread_local std::vector<double> entry, x, y;
+  entry.assign(std::size_t{2 + bins} * keys_, 0.0);
+  for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
+    const double step = s.step(level);
+    for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
+      const std::uint16_t* v = s.raw(c);
+      for (std::uint32_t k = 0; k < 2 + bins; ++k) entry[std::size_t{k} * keys_ + c] = double(v[k]) * step;
+    }
+  }
+  // drift_bound: ra, sa (areas), rl, sl (lengths) per level.
+  std::array<double, max_rnum> ra{}, sa{}, rl{}, sl{};
+  const double* qa = by_component_.data();
+  const double* ql = qa + keys_;
+  const double* ea = entry.data();
+  const double* el = ea + keys_;
+  for (std::uint32_t key = 0; key < keys_; ++key) {
+    const auto level = static_cast<std::uint32_t>(std::bit_width(key + 1u)) - 1;
+    const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2, band = band_of(level, wide_from);
+    double wa = 0, wl = 0;
+    for (std::uint32_t k = key - std::min(band, key - first); k <= std::min(last, key + band); ++k) {
+      wa += ea[k];
+      wl += el[k];
+    }
+    ra[level] += std::min(qa[key], wa);
+    rl[level] += std::min(ql[key], wl);
+    sa[level] += std::min(ea[key], window_a_[key]);
+    sl[level] += std::min(el[key], window_l_[key]);
+  }
+  const double w = options_.w;
+  double windowed = 0;
+  for (std::uint32_t level = 0; level < max_rnum; ++level)
+    windowed += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
+  // drift_transport_bound.
+  std::array<double, 2> totals{};
+  double binned = 0;
+  x.resize(keys_);
+  y.resize(keys_);
+  for (std::uint32_t k = 0; k < 2 + bins; ++k) {
+    std::copy_n(by_component_.data() + std::size_t{k} * keys_, keys_, x.data());
+    std::copy_n(entry.data() + std::size_t{k} * keys_, keys_, y.data());
+    double sum = 0;
+    for (std::uint32_t first = 0, m = 1, level = 0; first < keys_; first += m, m *= 2, ++level)
+      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(m, keys_ - first),
+                            band_of(level, wide_from));
+    (k < 2 ? totals[k] : binned) += sum;
+  }
+  const double area = bins > 0 ? options_.bin_weight * binned + (1 - options_.bin_weight) * totals[0] : totals[0];
+  return std::min(windowed, w * area + (1 - w) * totals[1]);
+}
+
 // dense_bound's arithmetic, in its order, on the flat arrays.
 double QueryBound::operator()(const CompactRangeSums& s) const {
+  if (flat_drift_ && s.dense() && s.cell_count() <= keys_) return drift(s);
   if (!flat_ || !s.dense()) return similarity_upper_bound(query_, s, options_);
   const std::uint32_t bins = compared_bins(bins_, s.bin_count(), options_);
   const double w = options_.w, bin_weight = options_.bin_weight;

@@ -110,19 +110,31 @@ double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const Matc
 double similarity_upper_bound(const RangeSums& r, const CompactRangeSums& s, const MatchOptions& options);
 /// similarity_upper_bound(query, s, options) for many entries s: the same
 /// value bit for bit, with the query's sums laid out once in flat arrays so
-/// that the common case (both sides dense, as on connected surfaces, without
-/// the drift credit) is one pass over the entry's values.
+/// that the common case (both sides dense, as on connected surfaces) is a few
+/// passes over the entry's values: one without the drift credit; with it the
+/// entry's values decoded once per component, the query's windowed sums
+/// computed once, and the same sums, minima and band transports in the same
+/// order as drift_credit_bound's (cells the other side lacks count 0 in both).
+/// Thread-safe (the entry's decoded values are in thread-local buffers).
 class QueryBound {
 public:
   QueryBound(const RangeSums& query, const MatchOptions& options);
   double operator()(const CompactRangeSums& s) const;
 
 private:
+  double drift(const CompactRangeSums& s) const;
+
   const RangeSums& query_;
   const MatchOptions& options_;
-  bool flat_ = false;  // the query is dense and there is no drift credit
+  bool flat_ = false;        // the query is dense and there is no drift credit
+  bool flat_drift_ = false;  // the query is dense, with the drift credit
   std::uint32_t bins_ = 0;
   std::vector<double> a_, l_, bin_;  // per cell; bins cell-major
+  // With the drift credit: the query's components (a, l, bins) component-
+  // major over all 2^rnum - 1 keys (0 beyond its cells), and per key its
+  // windowed a and l sums (add_windowed's window over the query).
+  std::uint32_t keys_ = 0;
+  std::vector<double> by_component_, window_a_, window_l_;
 };
 
 /// The bound without area bins (bin_weight 0), weight w.

@@ -103,7 +103,10 @@ void expect_bounded(const Mrg& r, const Mrg& s, const std::vector<MatchOptions>&
     const double sim = similarity(pr, ps, variants[v], scratch);
     const double exact = similarity_upper_bound(sr, ss, variants[v]);
     ASSERT_GE(exact + 1e-12, sim) << label << ", options variant " << v;
-    ASSERT_GE(similarity_upper_bound(sr, compact, variants[v]) + 1e-12, exact) << label << ", options variant " << v;
+    const double from_compact = similarity_upper_bound(sr, compact, variants[v]);
+    ASSERT_GE(from_compact + 1e-12, exact) << label << ", options variant " << v;
+    // The search's QueryBound gives the same value bit for bit.
+    ASSERT_EQ(QueryBound(sr, variants[v])(compact), from_compact) << label << ", options variant " << v;
     // Either argument order bounds the same SIM.
     ASSERT_GE(similarity_upper_bound(ss, sr, variants[v]) + 1e-12, sim) << label << ", options variant " << v;
   }
