@@ -14,7 +14,8 @@ namespace topomatch {
 
 namespace {
 
-// Layout: u8 version, u8 rnum, u8 bin count, u8 flags; varint node count of
+// Layout: u8 version, u8 rnum, u8 bin count, u8 flags; from version 2 the
+// u64 PreparedMrg::fingerprint() (little endian); varint node count of
 // each level; varint range of each node; varint (parent - start of the
 // parent's level) of each node below level 0; varint same-level edge count,
 // then per edge (sorted by lower, upper) the step (lower - previous lower)
@@ -22,8 +23,9 @@ namespace {
 // edges as write_cross_edges says; then the doubles a,
 // l and the bins of each stored node (all nodes, or the finest level only
 // with k_derived).
-constexpr std::uint8_t k_version = 1;
-constexpr std::uint8_t k_derived = 1;  // coarser attributes are the sums of their children's
+constexpr std::uint8_t k_version = 2;              // written
+constexpr std::uint8_t k_first_fingerprinted = 2;  // versions from this one keep the fingerprint
+constexpr std::uint8_t k_derived = 1;              // coarser attributes are the sums of their children's
 
 std::uint64_t zigzag(std::int64_t v) {
   return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63);
@@ -45,8 +47,8 @@ public:
     }
     u8(static_cast<std::uint8_t>(v));
   }
-  void f64(double v) {
-    const auto bits = std::bit_cast<std::uint64_t>(v);
+  void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void u64(std::uint64_t bits) {
     for (int k = 0; k < 8; ++k) u8(static_cast<std::uint8_t>(bits >> (8 * k)));
   }
   std::vector<std::byte> out;
@@ -86,12 +88,13 @@ public:
     }
     return {step, v >> 2};
   }
-  double f64() {
+  double f64() { return std::bit_cast<double>(u64()); }
+  std::uint64_t u64() {
     if (bytes_.size() - pos_ < 8) fail("truncated");
     std::uint64_t bits = 0;
     for (int k = 0; k < 8; ++k) bits |= std::uint64_t{std::to_integer<std::uint8_t>(bytes_[pos_ + k])} << (8 * k);
     pos_ += 8;
-    return std::bit_cast<double>(bits);
+    return bits;
   }
   std::size_t left() const { return bytes_.size() - pos_; }
 
@@ -218,7 +221,6 @@ void read_cross_edges(Reader& r, const Mrg& out, std::vector<REdge>& edges) {
 
 PackedMrg PackedMrg::pack(const Mrg& mrg, const std::string& what) {
   const PreparedMrg checked(mrg, what);  // every index the packing reads is valid after this
-  (void)checked;
   const std::uint32_t rnum = mrg.params.rnum, nb = mrg.params.area_bins;
   const bool derived = coarse_attributes_derived(mrg);
   Writer w;
@@ -226,6 +228,7 @@ PackedMrg PackedMrg::pack(const Mrg& mrg, const std::string& what) {
   w.u8(static_cast<std::uint8_t>(rnum));
   w.u8(static_cast<std::uint8_t>(nb));
   w.u8(derived ? k_derived : 0);
+  w.u64(checked.fingerprint());
   for (std::uint32_t l = 0; l < rnum; ++l) w.varint(mrg.level_offsets[l + 1] - mrg.level_offsets[l]);
   for (const RNode& node : mrg.nodes) w.varint(node.range);
   for (const RNode& node : mrg.nodes)
@@ -250,7 +253,8 @@ PackedMrg PackedMrg::from_bytes(std::span<const std::byte> bytes, const std::str
 
 PackedMrg PackedMrg::from_bytes(std::vector<std::byte>&& bytes, const std::string& what) {
   Reader r(bytes, what);
-  if (const std::uint8_t v = r.u8(); v != k_version) r.fail(fmt::format("version {} (this topomatch reads {})", v, 1));
+  if (const std::uint8_t v = r.u8(); v < 1 || v > k_version)
+    r.fail(fmt::format("version {} (this topomatch reads 1 to {})", v, k_version));
   if (const std::uint8_t rnum = r.u8(); rnum < 1 || rnum > max_rnum)
     r.fail(fmt::format("rnum {} outside [1, {}]", rnum, max_rnum));
   if (const std::uint8_t nb = r.u8(); nb > max_area_bins) r.fail(fmt::format("{} area bins", nb));
@@ -260,11 +264,19 @@ PackedMrg PackedMrg::from_bytes(std::vector<std::byte>&& bytes, const std::strin
 }
 
 void PackedMrg::unpack(Mrg& out, const std::string& what) const {
+  std::uint64_t fingerprint = 0;
+  unpack_with_fingerprint(out, what, &fingerprint);
+}
+
+bool PackedMrg::unpack_with_fingerprint(Mrg& out, const std::string& what, std::uint64_t* fingerprint) const {
   Reader r(bytes_, what);
-  if (r.u8() != k_version) r.fail("unknown version");
+  const std::uint8_t version = r.u8();
+  if (version < 1 || version > k_version) r.fail("unknown version");
   const std::uint32_t rnum = r.u8(), nb = r.u8();
   const bool derived = (r.u8() & k_derived) != 0;
   if (rnum < 1 || rnum > max_rnum || nb > max_area_bins) r.fail("bad header");
+  const bool fingerprinted = version >= k_first_fingerprinted;
+  if (fingerprinted) *fingerprint = r.u64();
   out.params = MrgParams{};
   out.params.rnum = rnum;
   out.params.area_bins = nb;
@@ -310,18 +322,20 @@ void PackedMrg::unpack(Mrg& out, const std::string& what) const {
   out.vertex_mu_n.clear();
   out.part_offsets.clear();
   out.part_triangles.clear();
+  return fingerprinted;
 }
 
 PreparedMrg PackedMrg::prepare(const std::string& what) const {
-  thread_local Mrg buffer;
-  unpack(buffer, what);
-  return PreparedMrg(buffer, what);
+  PreparedMrg out;
+  prepare(out, what);
+  return out;
 }
 
 void PackedMrg::prepare(PreparedMrg& out, const std::string& what) const {
   thread_local Mrg buffer;
-  unpack(buffer, what);
-  out.assign(buffer, what);
+  std::uint64_t fingerprint = 0;
+  if (unpack_with_fingerprint(buffer, what, &fingerprint)) out.assign(buffer, what, fingerprint);
+  else out.assign(buffer, what);
 }
 
 }  // namespace topomatch

@@ -19,7 +19,10 @@ namespace topomatch {
 /// attributes (a, l and area bins) as raw doubles. Attributes of coarser nodes
 /// are left out when they equal the sum of their children's added in id order
 /// (equation 2, how reeb/build.h makes them), and then recomputed by that
-/// same sum, so unpack() gives the same PreparedMrg bit for bit. Typically
+/// same sum, so unpack() gives the same PreparedMrg bit for bit. The packing
+/// also keeps PreparedMrg::fingerprint() (8 bytes, format version 2), which
+/// prepare() takes instead of hashing the content again (version 1 bytes,
+/// without it, are still read and hashed). Typically
 /// 20-40 bytes per R-node without area bins, against about 150 for a
 /// PreparedMrg.
 class PackedMrg {
@@ -57,6 +60,9 @@ public:
   void prepare(PreparedMrg& out, const std::string& what = "MRG") const;
 
 private:
+  // unpack(); returns true with *fingerprint set when the bytes hold one.
+  bool unpack_with_fingerprint(Mrg& out, const std::string& what, std::uint64_t* fingerprint) const;
+
   std::vector<std::byte> bytes_;
 };
 

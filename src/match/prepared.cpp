@@ -75,6 +75,14 @@ void PreparedMrg::assign(const Mrg& mrg, const std::string& what) {
   compute_fingerprint();
 }
 
+void PreparedMrg::assign(const Mrg& mrg, const std::string& what, std::uint64_t fingerprint) {
+  read_levels(mrg, what);
+  read_nodes(mrg, what);
+  derive_children();
+  read_edges(mrg, what);
+  fingerprint_ = fingerprint;
+}
+
 void PreparedMrg::read_levels(const Mrg& mrg, const std::string& what) {
   rnum_ = mrg.params.rnum;
   if (rnum_ < 1 || rnum_ > max_rnum) fail(what, fmt::format("rnum {} outside [1, {}]", rnum_, max_rnum));

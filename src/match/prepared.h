@@ -48,6 +48,10 @@ public:
   /// per thread). Same checks and throws; on a throw the view is unusable
   /// until the next successful assign().
   void assign(const Mrg& mrg, const std::string& what = "MRG");
+  /// assign() with the fingerprint given instead of hashed from the content:
+  /// `fingerprint` must be fingerprint() of the view of `mrg` (PackedMrg
+  /// stores it when it packs, so that a search does not hash every candidate).
+  void assign(const Mrg& mrg, const std::string& what, std::uint64_t fingerprint);
 
   std::uint32_t rnum() const { return rnum_; }
   std::uint32_t node_count() const { return static_cast<std::uint32_t>(level_.size()); }

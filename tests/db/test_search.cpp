@@ -247,6 +247,14 @@ TEST(Packed, UnpacksToTheSamePreparedMrgAndSimilarities) {
     EXPECT_LT(packed.bytes().size(), direct.node_count() * (24 + 8 * std::size_t{direct.bin_count()}) + 64) << i;
     const PackedMrg again = PackedMrg::from_bytes(packed.bytes(), "again");
     EXPECT_EQ(PreparedMrg::compare(direct, again.prepare()), 0) << i;
+    EXPECT_EQ(unpacked.fingerprint(), direct.fingerprint()) << i;  // stored (version 2), not hashed
+    // Version 1 bytes (no stored fingerprint: it is hashed) read to the same view.
+    std::vector<std::byte> v1(packed.bytes().begin(), packed.bytes().end());
+    ASSERT_EQ(std::to_integer<int>(v1[0]), 2);
+    v1[0] = std::byte{1};
+    v1.erase(v1.begin() + 4, v1.begin() + 12);
+    PackedMrg::from_bytes(v1, "version 1").prepare(buffer);
+    EXPECT_EQ(PreparedMrg::compare(direct, buffer), 0) << i;
     const std::size_t j = (i + 7) % mrgs.size();
     if (mrgs[j].params.area_bins != mrgs[i].params.area_bins) continue;
     const PreparedMrg other(mrgs[j]);
