@@ -176,12 +176,6 @@ void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
     if (end_lo != start_hi)
       fail(what, fmt::format("cross-level R-edge {} ({}, {}) does not cross one range boundary", k, lo, hi));
   }
-  auto up = [&](const auto& emit) {
-    for (const REdge& e : mrg.edges) emit(e.lower.value, e.upper.value, 0);
-  };
-  auto down = [&](const auto& emit) {
-    for (const REdge& e : mrg.edges) emit(e.upper.value, e.lower.value, 0);
-  };
   auto all = [&](const auto& emit) {
     for (const REdge& e : mrg.edges) {
       emit(e.lower.value, e.upper.value, static_cast<std::uint8_t>(AdjSlot::same_above));
@@ -194,9 +188,31 @@ void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
       emit(hi, lo, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::finer_below : AdjSlot::coarser_below));
     }
   };
-  build_csr(n, up, up_off_, up_, nullptr);
-  build_csr(n, down, down_off_, down_, nullptr);
   build_csr(n, all, adj_off_, adj_, &adj_slot_);
+  split_same_level();
+}
+
+// up and down are adj's entries of slot same_above and same_below: a
+// neighbour in range r + 1 (r - 1) of one level is joined only by same-level
+// R-edges, so the filter gives each node's same-level neighbours of that
+// direction in increasing id without repeats, as a CSR of those edges would.
+void PreparedMrg::split_same_level() {
+  const auto n = static_cast<std::uint32_t>(level_.size());
+  up_off_.resize(n + 1);
+  down_off_.resize(n + 1);
+  up_.clear();
+  down_.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    up_off_[i] = static_cast<std::uint32_t>(up_.size());
+    down_off_[i] = static_cast<std::uint32_t>(down_.size());
+    for (std::uint32_t k = adj_off_[i]; k < adj_off_[i + 1]; ++k) {
+      const auto slot = static_cast<AdjSlot>(adj_slot_[k]);
+      if (slot == AdjSlot::same_above) up_.push_back(adj_[k]);
+      else if (slot == AdjSlot::same_below) down_.push_back(adj_[k]);
+    }
+  }
+  up_off_[n] = static_cast<std::uint32_t>(up_.size());
+  down_off_[n] = static_cast<std::uint32_t>(down_.size());
 }
 
 // Content key: everything the matcher reads, in a canonical order (R-edges as

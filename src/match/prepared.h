@@ -93,7 +93,8 @@ private:
   void read_levels(const Mrg& mrg, const std::string& what);  // rnum and level offsets
   void read_nodes(const Mrg& mrg, const std::string& what);   // level, range, attribute, bins, parent
   void derive_children();                                     // CSR children from the parents
-  void read_edges(const Mrg& mrg, const std::string& what);   // up, down and adj CSRs with slots
+  void read_edges(const Mrg& mrg, const std::string& what);   // adj CSR with slots, then up and down
+  void split_same_level();                                    // up and down CSRs from adj's slots
   void compute_fingerprint();                                 // fingerprint_ of content()
   // The content key: everything the matcher reads, in a canonical order.
   std::vector<std::uint64_t> content() const;
