@@ -48,6 +48,10 @@ public:
   /// per thread). Same checks and throws; on a throw the view is unusable
   /// until the next successful assign().
   void assign(const Mrg& mrg, const std::string& what = "MRG");
+  /// assign() with the fingerprint given instead of hashed from the content:
+  /// `fingerprint` must be fingerprint() of the view of `mrg` (PackedMrg
+  /// stores it when it packs, so that a search does not hash every candidate).
+  void assign(const Mrg& mrg, const std::string& what, std::uint64_t fingerprint);
 
   std::uint32_t rnum() const { return rnum_; }
   std::uint32_t node_count() const { return static_cast<std::uint32_t>(level_.size()); }
@@ -89,7 +93,8 @@ private:
   void read_levels(const Mrg& mrg, const std::string& what);  // rnum and level offsets
   void read_nodes(const Mrg& mrg, const std::string& what);   // level, range, attribute, bins, parent
   void derive_children();                                     // CSR children from the parents
-  void read_edges(const Mrg& mrg, const std::string& what);   // up, down and adj CSRs with slots
+  void read_edges(const Mrg& mrg, const std::string& what);   // adj CSR with slots, then up and down
+  void split_same_level();                                    // up and down CSRs from adj's slots
   void compute_fingerprint();                                 // fingerprint_ of content()
   // The content key: everything the matcher reads, in a canonical order.
   std::vector<std::uint64_t> content() const;
