@@ -15,9 +15,12 @@
 //
 //   bench_poses [--seed N] [--poses N] [--preset NAME] [--rnum R] [--cache DIR] [--list] [MATCH FLAGS]
 //     MATCH FLAGS: --drift-credit --no-drift-credit --drift-reach R --drift-wide-from L --drift-either-edge
-//     --unpack-removed --no-matched-adjacency --labels RULE --bin-weight B -w W
+//     --unpack-removed --no-matched-adjacency --[no-]matched-presence --max-exhaustive-set N
+//     --labels RULE --bin-weight B -w W
 //     --cache DIR: load/save MRGs there (<seed>-<class>-<pose>.tmrg, rest pose "r")
 //     --list: one line per pose (default: only the poses that miss the criterion)
+//     --dump CLASS:POSE[:LEVEL]: that pose's nodes of both MRGs from LEVEL (default 3) on, with
+//       range, attributes, parent, MPAIR element and same-level neighbours, then MPAIR
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -91,6 +94,49 @@ void account(const Mrg& r, const Mrg& s, const MatchResult& res, double w, std::
   }
 }
 
+// --dump: every node of levels >= from of both MRGs, with its range, area
+// share (of 1/rnum), mu_n span, parent and MPAIR element, then the elements.
+void dump(const Mrg& r, const Mrg& s, const MatchResult& res, std::uint32_t from) {
+  const Mrg* g[2] = {&r, &s};
+  std::vector<std::uint32_t> pair_of[2];
+  for (int t = 0; t < 2; ++t) pair_of[t].assign(g[t]->node_count(), 0xffffffffu);
+  for (std::uint32_t k = 0; k < res.pairs.size(); ++k) {
+    for (NodeId n : res.pairs[k].r_nodes) pair_of[0][n.index()] = k;
+    for (NodeId n : res.pairs[k].s_nodes) pair_of[1][n.index()] = k;
+  }
+  const double unit = 1.0 / r.rnum();
+  for (int t = 0; t < 2; ++t) {
+    const std::uint32_t nb = g[t]->params.area_bins;
+    fmt::print("{} level-0 bins:", t == 0 ? "rest" : "pose");
+    for (std::uint32_t b = 0; b < nb; ++b) fmt::print(" {:.4f}", g[t]->area_bins[b] / unit);
+    fmt::print("\n");
+  }
+  for (std::uint32_t l = from; l < r.rnum(); ++l)
+    for (int t = 0; t < 2; ++t) {
+      fmt::print("{} level {}:\n", t == 0 ? "rest" : "pose", l);
+      for (std::uint32_t i = g[t]->level_begin(l); i < g[t]->level_end(l); ++i) {
+        const RNode& n = g[t]->nodes[i];
+        std::string up, down;
+        for (const REdge& e : g[t]->edges) {
+          if (e.lower.index() == i) up += fmt::format(" {}", e.upper.index());
+          if (e.upper.index() == i) down += fmt::format(" {}", e.lower.index());
+        }
+        fmt::print("  {:>4} r{:>2} a {:.4f} l {:.4f} mu [{:.4f}, {:.4f}] parent {:>4} pair {:>4} | up{} | down{}\n", i,
+                   n.range, n.attr.a / unit, n.attr.l / unit, n.mu_min, n.mu_max,
+                   n.level ? static_cast<long>(n.parent.index()) : -1L,
+                   pair_of[t][i] == 0xffffffffu ? -1L : static_cast<long>(pair_of[t][i]), up, down);
+      }
+    }
+  for (std::uint32_t k = 0; k < res.pairs.size(); ++k) {
+    const MatchedPair& p = res.pairs[k];
+    if (p.level < from) continue;
+    std::string a, b;
+    for (NodeId n : p.r_nodes) a += fmt::format(" {}", n.index());
+    for (NodeId n : p.s_nodes) b += fmt::format(" {}", n.index());
+    fmt::print("pair {:>4} level {} sim {:.4f}: rest{} | pose{}\n", k, p.level, p.sim / unit, a, b);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -102,6 +148,9 @@ int main(int argc, char** argv) try {
   std::uint32_t rnum_flag = 0;
   fs::path cache;
   bool list = false;
+  std::string dump_class;
+  int dump_pose = -1;
+  std::uint32_t dump_from = 3;
   std::vector<std::string> match_flags;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
@@ -115,11 +164,17 @@ int main(int argc, char** argv) try {
     else if (f == "--rnum") rnum_flag = static_cast<std::uint32_t>(std::stoul(next()));
     else if (f == "--cache") cache = next();
     else if (f == "--list") list = true;
-    else
-      match_flags.push_back(f),
-          (f == "--labels" || f == "--bin-weight" || f == "-w" || f == "--drift-reach" || f == "--drift-wide-from")
-              ? match_flags.push_back(next())
-              : void();
+    else if (f == "--dump") {
+      const std::string v = next();  // CLASS:POSE[:LEVEL]
+      const auto c1 = v.find(':'), c2 = v.find(':', c1 + 1);
+      dump_class = v.substr(0, c1);
+      dump_pose = std::stoi(v.substr(c1 + 1, c2 - c1 - 1));
+      if (c2 != std::string::npos) dump_from = static_cast<std::uint32_t>(std::stoul(v.substr(c2 + 1)));
+    } else
+      match_flags.push_back(f), (f == "--labels" || f == "--bin-weight" || f == "-w" || f == "--drift-reach" ||
+                                 f == "--drift-wide-from" || f == "--max-exhaustive-set")
+                                    ? match_flags.push_back(next())
+                                    : void();
   }
   Configuration cfg = preset_configuration(preset);
   cfg.pipeline.keep_parts = false;
@@ -127,6 +182,10 @@ int main(int argc, char** argv) try {
   for (std::size_t i = 0; i < match_flags.size(); ++i) {
     const std::string& f = match_flags[i];
     if (f == "--no-matched-adjacency") cfg.match.matched_adjacency = false;
+    else if (f == "--matched-presence") cfg.match.matched_presence = true;
+    else if (f == "--no-matched-presence") cfg.match.matched_presence = false;
+    else if (f == "--max-exhaustive-set")
+      cfg.match.max_exhaustive_set = static_cast<std::uint32_t>(std::stoul(match_flags[++i]));
     else if (f == "--drift-credit") cfg.match.drift_credit = true;
     else if (f == "--labels") cfg.match.label_rule = parse_label_rule(match_flags[++i]);
     else if (f == "--bin-weight") cfg.match.bin_weight = std::stod(match_flags[++i]);
@@ -167,6 +226,8 @@ int main(int argc, char** argv) try {
     const ArticulatedShape& sh = col.shapes[k];
     const std::size_t c = sh.group.index();
     const MatchResult res = match(mrgs[c], mrgs[classes + k], cfg.match);
+    if (sh.class_name == dump_class && static_cast<int>(sh.pose) == dump_pose)
+      dump(mrgs[c], mrgs[classes + k], res, dump_from);
     std::vector<double> level_sim(rnum, 0.0);
     std::vector<Loss> loss(rnum);
     account(mrgs[c], mrgs[classes + k], res, cfg.match.w, level_sim, loss);

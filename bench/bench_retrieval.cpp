@@ -12,7 +12,8 @@
 //     --descriptor d2      D2 histograms of the mesh files instead (as topomatch index)
 //     --classes            also per class: NN, FT, mAP, median same-class SIM, the
 //                          closest other class by median SIM and where NN misses go
-//     --matched-adjacency  --labels every_path|in_nlist|one_step|prefer|none
+//     --matched-adjacency  --[no-]matched-presence  --max-exhaustive-set N
+//     --labels every_path|in_nlist|one_step|prefer|none
 //     --unpack-removed  --drift-credit  --drift-reach R  --drift-wide-from L  --drift-either-edge
 //     -w W  --no-boundary-sets   (matching)
 //     --rnum R  --area-bins B  --fill-holes X       (MRG construction; other caches per setting)
@@ -144,6 +145,9 @@ Args parse_args(int argc, char** argv) {
       return argv[++i];
     };
     if (s == "--matched-adjacency") a.options.matched_adjacency = true;
+    else if (s == "--matched-presence") a.options.matched_presence = true;
+    else if (s == "--no-matched-presence") a.options.matched_presence = false;
+    else if (s == "--max-exhaustive-set") a.options.max_exhaustive_set = static_cast<std::uint32_t>(std::stoul(next()));
     else if (s == "--unpack-removed") a.options.unpack_removed = true;
     else if (s == "--drift-credit") a.options.drift_credit = true;
     else if (s == "--no-boundary-sets") a.options.boundary_sets = false;
@@ -165,8 +169,8 @@ Args parse_args(int argc, char** argv) {
     if (s.starts_with("-") && s != "--classes")
       a.label += (a.label.empty() ? "" : " ") + s +
                  (s == "--labels" || s == "-w" || s == "--rnum" || s == "--area-bins" || s == "--fill-holes" ||
-                          s == "--bin-weight" || s == "--drift-reach" || s == "--drift-wide-from" || s == "--preset" ||
-                          s == "--descriptor"
+                          s == "--bin-weight" || s == "--drift-reach" || s == "--max-exhaustive-set" ||
+                          s == "--drift-wide-from" || s == "--preset" || s == "--descriptor"
                       ? " " + std::string(argv[i])
                       : "");
   }

@@ -57,6 +57,7 @@ bool set_setting(Configuration& c, const std::string& key, const nlohmann::json&
     if (m.drift_reach == 0) throw InputError(fmt::format("{}: drift_reach must be a number in (0, 1]", what));
   } else if (key == "boundary_sets") m.boundary_sets = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "matched_adjacency") m.matched_adjacency = setting_value<bool>(value, key, what, 0, 1);
+  else if (key == "matched_presence") m.matched_presence = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "unpack_removed") m.unpack_removed = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "drift_credit") m.drift_credit = setting_value<bool>(value, key, what, 0, 1);
   else if (key == "drift_either_edge") m.drift_either_edge = setting_value<bool>(value, key, what, 0, 1);

@@ -26,6 +26,8 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   options.w = d.w;
   options.boundary_sets = d.boundary_sets;
   options.matched_adjacency = d.matched_adjacency;
+  options.matched_presence = d.matched_presence;
+  options.max_exhaustive_set = d.max_exhaustive_set;
   options.label_rule = d.label_rule;
   options.unpack_removed = d.unpack_removed;
   options.bin_weight = d.bin_weight;
@@ -42,6 +44,16 @@ void add_match_flags(CLI::App& cmd, MatchOptions& options) {
   o = cmd.add_flag("--matched-adjacency,!--no-matched-adjacency", options.matched_adjacency,
                    "Let mat() also compare already matched neighbours (not in the paper; docs/matching.md)");
   bind_match(b, o, options.matched_adjacency, &MatchOptions::matched_adjacency);
+  o = cmd.add_flag("--matched-presence,!--no-matched-presence", options.matched_presence,
+                   "With matched adjacency: a matched pair next to both nodes costs nothing, only pairs next to one "
+                   "count (docs/matching.md section 10)");
+  bind_match(b, o, options.matched_presence, &MatchOptions::matched_presence);
+  o = cmd.add_option("--max-exhaustive-set", options.max_exhaustive_set,
+                     "Boundary sets (section 5.5): every subset of up to this many candidates next to one node is "
+                     "tried, only the largest-first prefixes of more")
+          ->check(in_range(2u, 16u))
+          ->capture_default_str();
+  bind_match(b, o, options.max_exhaustive_set, &MatchOptions::max_exhaustive_set);
   std::map<std::string, LabelRule> rules;
   for (LabelRule r :
        {LabelRule::every_path, LabelRule::in_nlist, LabelRule::one_step, LabelRule::prefer, LabelRule::none})

@@ -40,6 +40,8 @@ Configuration preset_configuration(std::string_view name) {
     c.pipeline.area_bins = 7;
     c.match.bin_weight = 0.5;
     c.match.matched_adjacency = true;
+    c.match.matched_presence = true;  // with max_exhaustive_set 6: docs/matching.md section 10
+    c.match.max_exhaustive_set = 6;   // a torso with head and four limbs, a bird's body with six branches
     c.match.label_rule = LabelRule::none;
     c.match.drift_credit = true;
     c.match.drift_reach = 1.0 / 64;  // half a finest range at rnum 6 (docs/matching.md section 14)
@@ -65,6 +67,7 @@ nlohmann::ordered_json match_options_to_json(const MatchOptions& o) {
           {"boundary_sets", o.boundary_sets},
           {"max_exhaustive_set", o.max_exhaustive_set},
           {"matched_adjacency", o.matched_adjacency},
+          {"matched_presence", o.matched_presence},
           {"label_rule", label_rule_name(o.label_rule)},
           {"unpack_removed", o.unpack_removed},
           {"bin_weight", o.bin_weight},
@@ -99,6 +102,7 @@ MatchOptions match_options_from_json(const nlohmann::json& j, MatchOptions o) {
       if (!v.is_number_integer()) throw InputError("matching option 'max_exhaustive_set' must be an integer");
       o.max_exhaustive_set = static_cast<std::uint32_t>(number_in(v, key, 2, 16));
     } else if (key == "matched_adjacency") o.matched_adjacency = boolean(v, key);
+    else if (key == "matched_presence") o.matched_presence = boolean(v, key);
     else if (key == "label_rule") {
       if (!v.is_string()) throw InputError("matching option 'label_rule' must be a string");
       o.label_rule = parse_label_rule(v.get<std::string>());

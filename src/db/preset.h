@@ -31,7 +31,8 @@ std::vector<std::string> preset_names();
 /// MatchOptions{}; "topomatch" closes holes of up to 5 % of the area
 /// (fill_holes), builds 6 levels instead of 7 (rnum 6) and adds 7
 /// curvature area bins (section 7) compared
-/// with bin weight 0.5, matched adjacency, no MLIST rule and the drift credit
+/// with bin weight 0.5, matched adjacency (by presence: matched_presence),
+/// boundary sets exhaustive up to 6 candidates, no MLIST rule and the drift credit
 /// with a reach of 1/64 of mu_n, across two ranges at the finest level (6;
 /// drift_wide_from). Throws InputError naming the presets
 /// for an unknown name.
@@ -42,7 +43,7 @@ Configuration preset_configuration(std::string_view name);
 const char* label_rule_name(LabelRule rule);
 LabelRule parse_label_rule(std::string_view name);
 
-/// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency",
+/// {"w", "boundary_sets", "max_exhaustive_set", "matched_adjacency", "matched_presence",
 /// "label_rule", "unpack_removed", "bin_weight", "drift_credit", "drift_reach",
 /// "drift_wide_from", "drift_either_edge"}.
 nlohmann::ordered_json match_options_to_json(const MatchOptions& options);

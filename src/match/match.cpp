@@ -130,6 +130,7 @@ public:
         w_(o.w),
         sets_(o.boundary_sets),
         matched_adj_(o.matched_adjacency),
+        matched_presence_(o.matched_presence),
         max_exhaustive_set_(o.max_exhaustive_set),
         label_rule_(o.label_rule),
         unpack_removed_(o.unpack_removed),
@@ -300,7 +301,8 @@ private:
     out.resize(w);
   }
 
-  // sum over MPAIR labels L of loss(matched neighbours of m in L, of n in L).
+  // sum over MPAIR labels L of loss(matched neighbours of m in L, of n in L);
+  // with matched_presence only the labels next to one of the two count.
   double matched_loss(const std::vector<std::pair<std::uint32_t, Attribute>>& x,
                       const std::vector<std::pair<std::uint32_t, Attribute>>& y) const {
     double v = 0;
@@ -311,7 +313,9 @@ private:
       } else if (i == x.size() || y[j].first < x[i].first) {
         v += loss(Attribute{}, y[j++].second);
       } else {
-        v += loss(x[i++].second, y[j++].second);
+        if (!matched_presence_) v += loss(x[i].second, y[j].second);
+        ++i;
+        ++j;
       }
     }
     return v;
@@ -715,6 +719,7 @@ private:
   double w_;
   bool sets_;
   bool matched_adj_;
+  bool matched_presence_;
   std::uint32_t max_exhaustive_set_;
   LabelRule label_rule_;
   bool unpack_removed_;

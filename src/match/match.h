@@ -49,6 +49,13 @@ struct MatchOptions {
   /// made next to it (left/right decided once, not anew at every level).
   /// Off reproduces section 5.3, whose adj() sees only nodes in NLIST.
   bool matched_adjacency = false;
+  /// With matched_adjacency (docs/matching.md section 10): an MPAIR element
+  /// that both m and n touch costs nothing, whatever the attributes of the
+  /// members that touch them; only elements next to one of the two count
+  /// (loss of their adjacent attribute against nothing). Off compares the
+  /// adjacent attributes, which for a 5.5 set element depend on which of its
+  /// members happens to touch m or n, not on whether the choice agrees.
+  bool matched_presence = false;
   /// Rule 2's reading (see LabelRule); every_path is this implementation's
   /// reading of the paper.
   LabelRule label_rule = LabelRule::every_path;

@@ -41,6 +41,8 @@ TEST(Presets, DefaultPaperAndOverridesAreRecorded) {
   EXPECT_EQ(d["made_with"]["mrg"]["area_bins"], 7);
   EXPECT_EQ(d["made_with"]["match"]["label_rule"], "none");
   EXPECT_EQ(d["made_with"]["match"]["matched_adjacency"], true);
+  EXPECT_EQ(d["made_with"]["match"]["matched_presence"], true);
+  EXPECT_EQ(d["made_with"]["match"]["max_exhaustive_set"], 6);
 
   const CliRun paper = run("compare " + pair + " --preset paper", dir);
   ASSERT_EQ(paper.code, 0) << paper.err;
@@ -49,6 +51,8 @@ TEST(Presets, DefaultPaperAndOverridesAreRecorded) {
   EXPECT_EQ(p["made_with"]["mrg"]["area_bins"], 0);
   EXPECT_EQ(p["made_with"]["match"]["label_rule"], "every_path");
   EXPECT_EQ(p["made_with"]["match"]["matched_adjacency"], false);
+  EXPECT_EQ(p["made_with"]["match"]["matched_presence"], false);
+  EXPECT_EQ(p["made_with"]["match"]["max_exhaustive_set"], 4);
   EXPECT_NE(p["similarity"], d["similarity"]);
 
   // An explicit flag wins over the preset, wherever it stands.

@@ -24,7 +24,8 @@ namespace topomatch {
 namespace {
 
 // Each preset's options, and with drift credit, matched adjacency and the
-// removal rule toggled, another label rule, and the widest drift credit.
+// removal rule toggled, another label rule, matched presence toggled, and the
+// widest drift credit.
 std::vector<MatchOptions> option_variants() {
   std::vector<MatchOptions> out;
   for (const std::string& preset : preset_names()) {
@@ -40,6 +41,11 @@ std::vector<MatchOptions> option_variants() {
     o = base;
     o.label_rule = base.label_rule == LabelRule::none ? LabelRule::prefer : LabelRule::none;
     o.w = 0.3;
+    out.push_back(o);
+    o = base;  // matched adjacency with the other reading of matched pairs, the paper's set bound
+    o.matched_adjacency = true;
+    o.matched_presence = !base.matched_presence;
+    o.max_exhaustive_set = 4;
     out.push_back(o);
     o = base;  // the drift credit across two ranges at every level, on edges of either MRG
     o.drift_credit = true;

@@ -1,16 +1,19 @@
-// Generated articulated figures (mesh/articulated.h) under the default preset:
-// each of 10 random poses of every character against its rest pose has
-// SIM >= 0.95 and every level's matched sim >= 90 % of 1/rnum (issue 12), and
-// every character's rest pose is closer to each of its own poses than to any
-// pose of another character. No pose is excepted: the two that missed the
-// per-level part at the finest level (hand pose 6, snake pose 9) pass since
-// the default credits drift across two ranges there (MatchOptions::
-// drift_wide_from; docs/articulated.md, "Pose against its rest pose").
+// Generated articulated figures (mesh/articulated.h) under the default preset,
+// seeds 11 and 14: each of 10 random poses of every character against its
+// rest pose has SIM >= 0.95 and every level's matched sim >= 90 % of 1/rnum
+// (issue 12), and every character's rest pose is closer to each of its own
+// poses than to any pose of another character. No pose is excepted. Seed 14
+// missed twice (biped poses 2 and 7) until boundary sets were tried
+// exhaustively up to 6 candidates and matched adjacency read by presence
+// (MatchOptions::max_exhaustive_set, matched_presence; docs/articulated.md,
+// "Pose against its rest pose"); seeds 12 and 13 still miss (1 of 128 and
+// 2 of 80 poses), so they are not asserted.
 
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,11 +31,14 @@ struct Figures {
   std::vector<Mrg> poses;  // collection order
 };
 
-const Figures& figures() {
-  static const Figures f = [] {
+const Figures& figures(std::uint64_t seed) {
+  static std::map<std::uint64_t, Figures> built;  // tests of one binary run one after another
+  const auto found = built.find(seed);
+  if (found != built.end()) return found->second;
+  const Figures f = [seed] {
     Figures out;
     ArticulatedOptions o;
-    o.seed = 11;
+    o.seed = seed;
     o.poses_per_class = 10;
     o.tessellations = 1;
     out.collection = make_articulated_collection(o);
@@ -46,11 +52,14 @@ const Figures& figures() {
     });
     return out;
   }();
-  return f;
+  return built.emplace(seed, f).first->second;
 }
 
-TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
-  const Figures& f = figures();
+class ArticulatedMatching : public ::testing::TestWithParam<std::uint64_t> {};
+INSTANTIATE_TEST_SUITE_P(Seeds, ArticulatedMatching, ::testing::Values(11u, 14u));
+
+TEST_P(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
+  const Figures& f = figures(GetParam());
   const MatchOptions m = preset_configuration(default_preset).match;
   for (std::size_t c = 0; c < f.rest.size(); ++c) {
     double own = 1, other = 0;
@@ -63,11 +72,11 @@ TEST(ArticulatedMatching, AFigureIsCloserToItsOwnPosesThanToOtherCharacters) {
   }
 }
 
-// Every one of the 80 poses, both parts of the criterion. Measured with
-// bench/bench_poses --seed 11 --poses 10 (docs/articulated.md, "Pose against
-// its rest pose"): SIM min 0.958, lowest level share 0.913 of 1/rnum.
-TEST(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
-  const Figures& f = figures();
+// Every one of the 80 poses of a seed, both parts of the criterion. Measured
+// with bench/bench_poses --seed S --poses 10 (docs/articulated.md, "Pose
+// against its rest pose"): SIM min 0.958 (seed 11) and 0.952 (seed 14).
+TEST_P(ArticulatedMatching, EveryPoseKeepsSimAndEveryLevelAgainstItsRestPose) {
+  const Figures& f = figures(GetParam());
   const MatchOptions m = preset_configuration(default_preset).match;
   for (std::size_t i = 0; i < f.poses.size(); ++i) {
     const ArticulatedShape& shape = f.collection.shapes[i];

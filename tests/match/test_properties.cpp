@@ -93,17 +93,19 @@ TEST(MatchProperties, SelfSimilarityIgnoresNodeOrder) {
   }
 }
 
-// Both values of MatchOptions::matched_adjacency: the option changes which
-// candidate mat() prefers, never what the rules admit.
-class MatchPropertiesByOption : public ::testing::TestWithParam<bool> {
+// MatchOptions::matched_adjacency off (0), on (1) and on by presence
+// (matched_presence, 2): the options change which candidate mat() prefers,
+// never what the rules admit.
+class MatchPropertiesByOption : public ::testing::TestWithParam<int> {
 protected:
   MatchOptions options() const {
     MatchOptions o;
-    o.matched_adjacency = GetParam();
+    o.matched_adjacency = GetParam() >= 1;
+    o.matched_presence = GetParam() == 2;
     return o;
   }
 };
-INSTANTIATE_TEST_SUITE_P(MatchedAdjacency, MatchPropertiesByOption, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(MatchedAdjacency, MatchPropertiesByOption, ::testing::Values(0, 1, 2));
 
 TEST_P(MatchPropertiesByOption, BoundedSymmetricAndConsistent) {
   const MatchOptions o = options();
@@ -158,11 +160,12 @@ TEST(MatchProperties, RuleReadingsKeepTheInvariants) {
   MatchScratch scratch;
   for (LabelRule rule :
        {LabelRule::every_path, LabelRule::in_nlist, LabelRule::one_step, LabelRule::prefer, LabelRule::none}) {
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < 6; ++variant) {
       MatchOptions o;
       o.label_rule = rule;
       o.unpack_removed = variant & 1;
-      o.matched_adjacency = variant & 2;
+      o.matched_adjacency = variant & 6;
+      o.matched_presence = variant & 4;
       for (std::uint64_t seed = 0; seed < 60; ++seed) {
         const FineGraph g = testing::random_fine_graph(seed, options_for(seed));
         const FineGraph h = perturb(g, seed + 1000);
