@@ -10,8 +10,9 @@
 //                               10000 100000, 40 queries, the paper preset's
 //                               matching options and level count (rnum); with
 //                               D, entries beyond the first D are copies of them)
-//   bench_scale --db FILE N [D] writes a database of N synthetic models (D
-//                               distinct MRGs, default N) with its search index,
+//   bench_scale --db FILE N [D] [--preset P] writes a database of N synthetic
+//                               models (D distinct MRGs, default N; at the rnum
+//                               of preset P, default the paper's) with its search index,
 //                               then times loading its entries, with and
 //                               without the packed MRGs (time a cold CLI
 //                               search on it with `topomatch search s7 --db FILE`)
@@ -149,7 +150,7 @@ void write_database(const std::string& path, std::size_t n, std::size_t distinct
   Stopwatch watch;
   std::vector<ModelRecord> base(distinct);
   tbb::parallel_for(std::size_t(0), distinct, [&](std::size_t i) {
-    const Mrg m = synthetic_mrg(i);
+    const Mrg m = synthetic_mrg(i, synthetic);
     base[i].hash = std::string(64, '0');
     base[i].ok = true;
     base[i].rnodes = m.nodes.size();
@@ -157,7 +158,9 @@ void write_database(const std::string& path, std::size_t n, std::size_t distinct
     add_search_index(base[i], m);
   });
   std::filesystem::remove(path);
-  Database db = Database::open_for_writing(path, {}, false);
+  DatabaseParams params;  // the paper's, at the synthetic MRGs' rnum
+  params.mrg.rnum = synthetic.rnum;
+  Database db = Database::open_for_writing(path, params, false);
   for (std::size_t first = 0; first < n; first += 10000) {
     std::vector<ModelRecord> rows;
     for (std::size_t i = first; i < std::min(n, first + 10000); ++i) {
@@ -185,8 +188,14 @@ void write_database(const std::string& path, std::size_t n, std::size_t distinct
 
 int main(int argc, char** argv) {
   if (argc >= 4 && std::string(argv[1]) == "--db") {
-    const std::size_t n = std::stoul(argv[3]);
-    write_database(argv[2], n, argc >= 5 ? std::stoul(argv[4]) : n);
+    std::vector<std::size_t> counts;
+    for (int i = 3; i < argc; ++i) {
+      if (std::string(argv[i]) == "--preset" && i + 1 < argc)
+        synthetic.rnum = preset_configuration(argv[++i]).pipeline.rnum;
+      else counts.push_back(std::stoul(argv[i]));
+    }
+    if (counts.empty()) throw std::invalid_argument("bench_scale --db FILE N [D] [--preset P]");
+    write_database(argv[2], counts[0], counts.size() > 1 ? counts[1] : counts[0]);
     return 0;
   }
   std::vector<std::size_t> sizes;
