@@ -181,6 +181,96 @@ double band_transport(double* x, double* y, std::size_t n, std::size_t band) {
   return total;
 }
 
+// MatchOptions::drift_reach as the matcher applies it (match.cpp,
+// credit_drift): `depth` the finest level whose ranges are at least the reach
+// wide, `fill` the reach over that width. `on` when the reach caps are bounded
+// (bound.h): both sides of one rnum (`levels`), no wide credit and only edges
+// of both MRGs; else the transport is uncapped.
+struct ReachCaps {
+  bool on = false;
+  std::uint32_t depth = 0;
+  double fill = 1;
+};
+
+ReachCaps reach_caps(std::uint32_t levels_r, std::uint32_t levels_s, const MatchOptions& o) {
+  ReachCaps c;
+  if (levels_r == 0 || levels_r != levels_s || o.drift_either_edge || o.drift_wide_from < levels_r) return c;
+  const std::uint32_t finest = levels_r - 1;
+  while (c.depth < finest && std::ldexp(o.drift_reach, static_cast<int>(c.depth) + 1) <= 1) ++c.depth;
+  c.fill = std::min(1.0, std::ldexp(o.drift_reach, static_cast<int>(c.depth)));
+  c.on = true;
+  return c;
+}
+
+template <class C>
+std::uint32_t levels_of(const C& cells) {
+  return cells.size() ? static_cast<std::uint32_t>(std::bit_width(cells.key(cells.size() - 1) + 1u)) : 0;
+}
+
+// Per boundary b of `level` (ranges b | b + 1, b < n - 1), the most of one
+// component the credit can carry across it (bound.h): up[b] between R's
+// range b and S's b + 1, down[b] between S's b and R's b + 1; infinite where
+// the matcher does not cap. rk, sk: the component of R and S by key over
+// every key of the levels; edges: R's up_edges by key (infinite if unknown).
+void level_caps(const double* rk, const double* sk, const double* edges, std::uint32_t level, std::size_t n,
+                const ReachCaps& c, double* up, double* down) {
+  constexpr double none = std::numeric_limits<double>::infinity();
+  const bool capped = c.fill < 1 || c.depth > level;
+  const std::uint32_t piece = std::max(level, c.depth), shift = piece - level;
+  for (std::uint32_t b = 0; b + 1 < n; ++b) {
+    const double e = edges[cell_key(level, b)];
+    if (!capped || std::isinf(e)) {
+      up[b] = down[b] = none;
+      continue;
+    }
+    const std::uint32_t top = cell_key(piece, ((b + 1) << shift) - 1), bottom = top + 1;
+    up[b] = c.fill * e * std::min(rk[top], sk[bottom]);
+    down[b] = c.fill * e * std::min(sk[top], rk[bottom]);
+  }
+}
+
+// band_transport with band 1 and the boundaries' caps: x[i] meets y[i - 1]
+// up to down[i - 1] and y[i + 1] up to up[i] (each cap serves only x[i]).
+// Leftmost-first stays optimal: y[i - 1] has no later chance, and a unit of
+// y[i] or y[i + 1] taken from a later x is given back to it through an
+// uncapped or the same edge (bound.h). Consumes x and y.
+double capped_transport(double* x, double* y, std::size_t n, const double* up, const double* down) {
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t d = i == 0 ? 0 : i - 1; d <= i + 1 && d < n && x[i] > 0; ++d) {
+      double m = std::min(x[i], y[d]);
+      if (d < i) m = std::min(m, down[d]);
+      else if (d > i) m = std::min(m, up[i]);
+      x[i] -= m;
+      y[d] -= m;
+      total += m;
+    }
+  return total;
+}
+
+// The largest transport of one component over every level: rk and sk (R's
+// and S's component by key, `keys` of them: every key of the levels when
+// caps.on) are copied, not consumed.
+double component_transport(const double* rk, const double* sk, const double* edges, std::uint32_t keys,
+                           const ReachCaps& caps, std::uint32_t wide_from) {
+  thread_local std::vector<double> x, y, up, down;
+  x.assign(rk, rk + keys);
+  y.assign(sk, sk + keys);
+  double sum = 0;
+  for (std::uint32_t first = 0, n = 1, level = 0; first < keys; first += n, n *= 2, ++level) {
+    const std::size_t m = std::min<std::size_t>(n, keys - first);
+    if (!caps.on) {
+      sum += band_transport(x.data() + first, y.data() + first, m, band_of(level, wide_from));
+      continue;
+    }
+    up.resize(m);
+    down.resize(m);
+    level_caps(rk, sk, edges, level, m, caps, up.data(), down.data());
+    sum += capped_transport(x.data() + first, y.data() + first, m, up.data(), down.data());
+  }
+  return sum;
+}
+
 // Component k of `cells` (0: a, 1: l, 2 + b: area bin b) indexed by cell
 // key (0 where there is no cell).
 template <class C>
@@ -189,19 +279,31 @@ void by_key(const C& cells, std::uint32_t k, std::vector<double>& out) {
     out[cells.key(c)] = k == 0 ? cells.a(c) : k == 1 ? cells.l(c) : cells.bin(c, k - 2);
 }
 
+// R's up_edges by key (0 where there is no cell, infinite when not counted).
+void edges_by_key(const RangeSums& r, std::vector<double>& out) {
+  for (const RangeSum& cell : r)
+    out[cell_key(cell.level, cell.range)] =
+        cell.up_edges == RangeSum::unknown_edges ? std::numeric_limits<double>::infinity() : double(cell.up_edges);
+}
+
 // A bound under the drift credit, at most drift_bound's: what the matcher
 // counts at one level of one component (a, l, each compared area bin) is a
 // transport between the two MRGs' range sums, each amount counted once:
 // matched within one (level, range), or credited across one boundary between
 // ranges r and r + 1 (the credit uses residual excesses, so no amount is
-// counted twice). Its largest total is band_transport per level; the
-// components are weighted as sim weighs them (w, and bin_weight between bins
-// and areas when `bins` bins are compared). O((2 + bins) x cells).
-template <class R, class S>
-double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bins, double bin_weight,
-                             std::uint32_t wide_from) {
-  thread_local std::vector<double> x, y;
-  const std::uint32_t keys = std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
+// counted twice), up to the reach's cap of that boundary (bound.h). Its
+// largest total is component_transport per level; the components are
+// weighted as sim weighs them (w, and bin_weight between bins and areas when
+// `bins` bins are compared). O((2 + bins) x cells).
+template <class S>
+double drift_transport_bound(const ExactCells& r, const S& s, double w, std::uint32_t bins, double bin_weight,
+                             const ReachCaps& caps, std::uint32_t wide_from) {
+  thread_local std::vector<double> x, y, edges;
+  const std::uint32_t keys =
+      caps.on ? (1u << levels_of(r)) - 1
+              : std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
+  edges.assign(keys, 0.0);
+  edges_by_key(r.s, edges);
   std::array<double, 2> totals{};  // a, l
   double binned = 0;
   for (std::uint32_t k = 0; k < 2 + bins; ++k) {
@@ -209,21 +311,18 @@ double drift_transport_bound(const R& r, const S& s, double w, std::uint32_t bin
     y.assign(keys, 0.0);
     by_key(r, k, x);
     by_key(s, k, y);
-    double sum = 0;
-    for (std::uint32_t first = 0, n = 1, level = 0; first < keys; first += n, n *= 2, ++level)
-      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(n, keys - first),
-                            band_of(level, wide_from));
-    (k < 2 ? totals[k] : binned) += sum;
+    (k < 2 ? totals[k] : binned) += component_transport(x.data(), y.data(), edges.data(), keys, caps, wide_from);
   }
   const double area = bins > 0 ? bin_weight * binned + (1 - bin_weight) * totals[0] : totals[0];
   return w * area + (1 - w) * totals[1];
 }
 
 // The drift credit's bound: the smaller of the two.
-template <class R, class S>
-double drift_credit_bound(const R& r, const S& s, const MatchOptions& o, std::uint32_t bins) {
+template <class S>
+double drift_credit_bound(const ExactCells& r, const S& s, const MatchOptions& o, std::uint32_t bins) {
+  const ReachCaps caps = reach_caps(levels_of(r), levels_of(s), o);
   return std::min(drift_bound(r, s, o.w, o.drift_wide_from),
-                  drift_transport_bound(r, s, o.w, bins, o.bin_weight, o.drift_wide_from));
+                  drift_transport_bound(r, s, o.w, bins, o.bin_weight, caps, o.drift_wide_from));
 }
 
 }  // namespace
@@ -234,7 +333,8 @@ RangeSums range_sums(const PreparedMrg& mrg) {
   for (std::uint32_t i = 0; i < mrg.node_count(); ++i) {
     std::uint32_t level = mrg.level(i), range = mrg.range(i);
     if (sums.empty() || sums.back().level != level || sums.back().range != range)
-      sums.push_back({level, range, 0, 0, std::vector<double>(nb, 0.0)});
+      sums.push_back({level, range, 0, 0, std::vector<double>(nb, 0.0), 0});
+    sums.back().up_edges += static_cast<std::uint32_t>(mrg.up(i).size());
     sums.back().a += mrg.attr(i).a;
     sums.back().l += mrg.attr(i).l;
     const auto bins = mrg.bins(i);
@@ -370,6 +470,8 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
       by_component_[keys_ + c] = query[c].l;
       for (std::uint32_t b = 0; b < bins_; ++b) by_component_[std::size_t{2 + b} * keys_ + c] = query[c].bins[b];
     }
+    edges_.assign(keys_, 0.0);
+    edges_by_key(query, edges_);
     // add_windowed(s, r, term): the window of r (the query) over each key.
     window_a_.assign(keys_, 0.0);
     window_l_.assign(keys_, 0.0);
@@ -401,7 +503,7 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   const std::uint32_t wide_from = options_.drift_wide_from;
   const auto n = static_cast<std::uint32_t>(s.cell_count());
   // The entry's a, l and compared bins, component-major over the keys.
-  thread_local std::vector<double> entry, x, y;
+  thread_local std::vector<double> entry;
   entry.assign(std::size_t{2 + bins} * keys_, 0.0);
   for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
     const double step = s.step(level);
@@ -434,19 +536,13 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   for (std::uint32_t level = 0; level < max_rnum; ++level)
     windowed += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
   // drift_transport_bound.
+  const ReachCaps caps = reach_caps(query_.back().level + 1, levels_of(CompactCells{s}), options_);
   std::array<double, 2> totals{};
   double binned = 0;
-  x.resize(keys_);
-  y.resize(keys_);
-  for (std::uint32_t k = 0; k < 2 + bins; ++k) {
-    std::copy_n(by_component_.data() + std::size_t{k} * keys_, keys_, x.data());
-    std::copy_n(entry.data() + std::size_t{k} * keys_, keys_, y.data());
-    double sum = 0;
-    for (std::uint32_t first = 0, m = 1, level = 0; first < keys_; first += m, m *= 2, ++level)
-      sum += band_transport(x.data() + first, y.data() + first, std::min<std::size_t>(m, keys_ - first),
-                            band_of(level, wide_from));
-    (k < 2 ? totals[k] : binned) += sum;
-  }
+  for (std::uint32_t k = 0; k < 2 + bins; ++k)
+    (k < 2 ? totals[k] : binned) +=
+        component_transport(by_component_.data() + std::size_t{k} * keys_, entry.data() + std::size_t{k} * keys_,
+                            edges_.data(), keys_, caps, wide_from);
   const double area = bins > 0 ? options_.bin_weight * binned + (1 - options_.bin_weight) * totals[0] : totals[0];
   return std::min(windowed, w * area + (1 - w) * totals[1]);
 }

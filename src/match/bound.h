@@ -23,6 +23,10 @@ struct RangeSum {
   double a = 0;
   double l = 0;
   std::vector<double> bins;
+  /// R-edges from these nodes to nodes of range + 1 of the level (the drift
+  /// credit's boundaries); unknown_edges when not counted (no reach cap).
+  std::uint32_t up_edges = unknown_edges;
+  static constexpr std::uint32_t unknown_edges = 0xffffffffu;
 };
 using RangeSums = std::vector<RangeSum>;
 
@@ -101,9 +105,31 @@ private:
 /// weighs them, and (2) per level and term (a, l) the smaller of the sum over
 /// ranges of min(R_r, S_{r-1} + S_r + S_{r+1}) and the same with R and S
 /// exchanged (area bins covered: per cell their minima sum to at most the
-/// areas'). options.drift_reach only lowers each credit, and a capped credit
-/// still pairs each unit of one MRG's attribute with at most one unit of the
-/// other's in an adjacent range, so both bounds hold for every reach.
+/// areas'). options.drift_reach caps each edge's credit (match.cpp,
+/// credit_edge): with D the finest level whose ranges are at least the reach
+/// wide and fill = reach 2^D (at most 1), the credit of an element P (range
+/// r) with an element Q (r + 1), for a move from P in one MRG to Q in the
+/// other, is at most fill x the smaller of the first MRG's part of P in P's
+/// top level-max(L, D) range and the other's part of Q in Q's bottom one
+/// (mirrored for a move down); nothing is capped at levels >= D when fill is
+/// 1. The parts of disjoint elements are disjoint (each node has one parent),
+/// so each is at most that MRG's range sum of the piece, T (top of r) or B
+/// (bottom of r + 1). The cap is per edge, and one element can have edges to
+/// several (a body and two legs), so the boundary's total is not bounded by
+/// the pieces alone: but every edge of the credit is an R-edge between the
+/// two elements' nodes in both MRGs, so a boundary has at most E of them, E
+/// the R-edges of R across it (RangeSum::up_edges, counted by range_sums),
+/// and the credit between R's range r and S's r + 1 is at most fill E
+/// min(T_R, B_S), between S's r and R's r + 1 at most fill E min(T_S, B_R).
+/// The transport (1) then lets R_r meet S_{r+1} and S_{r-1} only up to those
+/// caps; leftmost-first stays optimal (S_{r-1} has no later chance; a unit
+/// of S_r or S_{r+1} that a later R took is given back to it over an
+/// uncapped or the same edge). The caps apply when both MRGs have one rnum,
+/// drift_wide_from is beyond it and drift_either_edge is off (an edge of
+/// either MRG would need S's edge count); otherwise, or when R's edges are
+/// unknown (RangeSum::unknown_edges), the transport is uncapped as above.
+/// Compact (rounded-up) pieces only raise the caps. Only R's edge counts
+/// enter, so the bound need not be symmetric; either order is >= SIM.
 /// O((2 + bins) x (ranges of R + ranges of S)).
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options);
 /// The same with the entry's sums compact (rounded up: the bound only grows).
@@ -134,7 +160,7 @@ private:
   // major over all 2^rnum - 1 keys (0 beyond its cells), and per key its
   // windowed a and l sums (add_windowed's window over the query).
   std::uint32_t keys_ = 0;
-  std::vector<double> by_component_, window_a_, window_l_;
+  std::vector<double> by_component_, window_a_, window_l_, edges_;  // edges_: up_edges by key
 };
 
 /// The bound without area bins (bin_weight 0), weight w.

@@ -52,6 +52,12 @@ std::vector<MatchOptions> option_variants() {
     o.drift_wide_from = 0;
     o.drift_either_edge = true;
     out.push_back(o);
+    o = base;  // the drift credit under several reaches (the bound's reach caps)
+    o.drift_credit = true;
+    for (double reach : {1.0, 0.5, 0.2, 1.0 / 16, 1.0 / 64, 1e-3}) {
+      o.drift_reach = reach;
+      out.push_back(o);
+    }
   }
   return out;
 }
@@ -136,6 +142,45 @@ TEST(SearchBound, AtLeastSimOnRandomPairsWithAreaBins) {
     const Mrg s = with_bins(pairs[p].second, bins, p, p + 9, p % 3 == 0 ? 1.0 : 0.3);
     expect_bounded(r, s, variants, scratch, "random pair with bins " + std::to_string(p));
   }
+}
+
+// The reach caps (bound.h) lower the bound under the default preset: never
+// above the bound that ignores the reach (reach 1, or the same sums with the
+// R-edges not counted, which is that bound bit for bit), and strictly below
+// it on most pairs, jittered or unrelated.
+TEST(SearchBound, TheReachTightensTheDefaultBound) {
+  const MatchOptions capped = preset_configuration("topomatch").match;
+  ASSERT_TRUE(capped.drift_credit);
+  ASSERT_LT(capped.drift_reach, 1.0);
+  MatchOptions uncapped = capped;
+  uncapped.drift_reach = 1.0;
+  const auto pairs = random_pairs(400);
+  std::size_t tighter = 0, dense = 0;
+  double sum_capped = 0, sum_uncapped = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const PreparedMrg pr(pairs[p].first), ps(pairs[p].second);
+    const RangeSums sr = range_sums(pr), ss = range_sums(ps);
+    const CompactRangeSums compact(ss);
+    RangeSums uncounted = sr;
+    for (RangeSum& cell : uncounted) cell.up_edges = RangeSum::unknown_edges;
+    const double old_bound = similarity_upper_bound(sr, compact, uncapped);
+    const double bound = similarity_upper_bound(sr, compact, capped);
+    ASSERT_LE(bound, old_bound) << "pair " << p;
+    // Uncounted edges cap only boundaries next to a cell R lacks (no R-edge
+    // there): on R's dense sums nothing.
+    const double no_edges = similarity_upper_bound(uncounted, compact, capped);
+    ASSERT_EQ(QueryBound(uncounted, capped)(compact), no_edges) << "pair " << p;
+    ASSERT_LE(no_edges, old_bound) << "pair " << p;
+    ASSERT_GE(no_edges, bound) << "pair " << p;
+    dense += sr.size() == (std::size_t{2} << sr.back().level) - 1;
+    if (sr.size() == (std::size_t{2} << sr.back().level) - 1) ASSERT_EQ(no_edges, old_bound) << "pair " << p;
+    tighter += bound < old_bound - 1e-9;
+    sum_capped += bound;
+    sum_uncapped += old_bound;
+  }
+  EXPECT_GT(dense, pairs.size() / 4);
+  EXPECT_GT(tighter, pairs.size() / 2);
+  EXPECT_LT(sum_capped, 0.95 * sum_uncapped);
 }
 
 TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
