@@ -172,8 +172,11 @@ TEST(SearchBound, TheReachTightensTheDefaultBound) {
     ASSERT_EQ(QueryBound(uncounted, capped)(compact), no_edges) << "pair " << p;
     ASSERT_LE(no_edges, old_bound) << "pair " << p;
     ASSERT_GE(no_edges, bound) << "pair " << p;
-    dense += sr.size() == (std::size_t{2} << sr.back().level) - 1;
-    if (sr.size() == (std::size_t{2} << sr.back().level) - 1) ASSERT_EQ(no_edges, old_bound) << "pair " << p;
+    const bool is_dense = sr.size() == (std::size_t{2} << sr.back().level) - 1;
+    dense += is_dense;
+    if (is_dense) {
+      ASSERT_EQ(no_edges, old_bound) << "pair " << p;
+    }
     tighter += bound < old_bound - 1e-9;
     sum_capped += bound;
     sum_uncapped += old_bound;
