@@ -68,19 +68,20 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 PreparedMrg::PreparedMrg(const Mrg& mrg, const std::string& what) { assign(mrg, what); }
 
 void PreparedMrg::assign(const Mrg& mrg, const std::string& what) {
-  read_levels(mrg, what);
-  read_nodes(mrg, what);
-  derive_children();
-  read_edges(mrg, what);
+  read(mrg, what);
   compute_fingerprint();
 }
 
 void PreparedMrg::assign(const Mrg& mrg, const std::string& what, std::uint64_t fingerprint) {
+  read(mrg, what);
+  fingerprint_ = fingerprint;
+}
+
+void PreparedMrg::read(const Mrg& mrg, const std::string& what) {
   read_levels(mrg, what);
   read_nodes(mrg, what);
   derive_children();
   read_edges(mrg, what);
-  fingerprint_ = fingerprint;
 }
 
 void PreparedMrg::read_levels(const Mrg& mrg, const std::string& what) {

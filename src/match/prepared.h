@@ -89,6 +89,9 @@ public:
   std::uint64_t fingerprint() const { return fingerprint_; }
 
 private:
+  // read_levels, read_nodes, derive_children and read_edges: every step of
+  // assign but the fingerprint.
+  void read(const Mrg& mrg, const std::string& what);
   // The constructor's steps, in order; each throws InputError naming `what`.
   void read_levels(const Mrg& mrg, const std::string& what);  // rnum and level offsets
   void read_nodes(const Mrg& mrg, const std::string& what);   // level, range, attribute, bins, parent
