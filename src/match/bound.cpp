@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -271,6 +272,84 @@ double component_transport(const double* rk, const double* sk, const double* edg
   return sum;
 }
 
+// component_transport with caps.on for `nc` components at once, key-major
+// (value of key k, component c at k * stride + c; nc <= stride, even): q the
+// query's (R's) components (stride q_stride), e the entry's (S's), `cap` per
+// boundary key fill x R's up_edges (infinite: uncapped), `top` per boundary
+// key its top piece's key; sums[c] = the transport of component c. The same
+// minima, differences and sums in the same order as component_transport's,
+// component by component, without its branches: a step it skips (x[i] == 0)
+// moves min(0, ...) = +0 here, which changes neither x, y nor a sum of values
+// >= +0, so each sum is component_transport's bit for bit. x[i] and y[i - 1]
+// are not read after step i, so the amounts stay in local arrays. S: the
+// stride when known at compile time (0: `stride`, at most k_max_stride).
+constexpr std::uint32_t k_max_stride = 2 + max_area_bins + 1;
+
+template <std::uint32_t S>
+void capped_transports(const double* q, std::uint32_t q_stride, const double* e, std::uint32_t stride, std::uint32_t nc,
+                       std::uint32_t keys, const double* cap, const std::uint32_t* top, double* sums) {
+  constexpr std::uint32_t size = S ? S : k_max_stride;
+  const std::uint32_t w = S ? S : stride;
+  constexpr double none = std::numeric_limits<double>::infinity();
+  std::fill(sums, sums + w, 0.0);
+  for (std::uint32_t first = 0, n = 1; first < keys; first += n, n *= 2) {
+    const std::uint32_t m = std::min(n, keys - first);
+    double x[size], below[size], here[size], above[size], up[size], down[size], total[size];
+    // y of ranges i - 1 (below), i (here), i + 1 (above) as left by the steps so far.
+    for (std::uint32_t c = 0; c < w; ++c) {
+      below[c] = 0;
+      down[c] = none;
+      total[c] = 0;
+      here[c] = e[std::size_t{first} * stride + c];
+    }
+    for (std::uint32_t i = 0; i < m; ++i) {
+      const std::uint32_t key = first + i;
+      for (std::uint32_t c = 0; c < w; ++c) x[c] = c < nc ? q[std::size_t{key} * q_stride + c] : 0.0;
+      const bool has_above = i + 1 < m;
+      // level_caps of boundary i (ranges i | i + 1): up between R's i and
+      // S's i + 1, down (used by step i + 1) between S's i and R's i + 1.
+      double next_down[size];
+      if (has_above && !std::isinf(cap[key])) {
+        const double f = cap[key];
+        const double* qt = q + std::size_t{top[key]} * q_stride;
+        const double* qb = qt + q_stride;
+        const double* et = e + std::size_t{top[key]} * stride;
+        const double* eb = et + stride;
+        for (std::uint32_t c = 0; c < w; ++c) {
+          up[c] = c < nc ? f * std::min(qt[c], eb[c]) : 0.0;
+          next_down[c] = c < nc ? f * std::min(et[c], qb[c]) : 0.0;
+        }
+      } else {
+        for (std::uint32_t c = 0; c < w; ++c) up[c] = next_down[c] = none;
+      }
+      for (std::uint32_t c = 0; c < w; ++c) above[c] = has_above ? e[std::size_t{key + 1} * stride + c] : 0.0;
+      // capped_transport's step i: x[i] meets y[i - 1] (cap down), y[i], y[i + 1] (cap up).
+      for (std::uint32_t c = 0; c < w; ++c) {
+        double v;
+        if (i > 0) {
+          v = std::min(std::min(x[c], below[c]), down[c]);
+          x[c] -= v;
+          total[c] += v;
+        }
+        v = std::min(x[c], here[c]);
+        x[c] -= v;
+        here[c] -= v;
+        total[c] += v;
+        if (has_above) {
+          v = std::min(std::min(x[c], above[c]), up[c]);
+          x[c] -= v;
+          above[c] -= v;
+          total[c] += v;
+        }
+        below[c] = here[c];
+        here[c] = above[c];
+        down[c] = next_down[c];
+      }
+    }
+    for (std::uint32_t c = 0; c < w; ++c) sums[c] += total[c];
+  }
+}
+
 // Component k of `cells` (0: a, 1: l, 2 + b: area bin b) indexed by cell
 // key (0 where there is no cell).
 template <class C>
@@ -472,6 +551,28 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
     }
     edges_.assign(keys_, 0.0);
     edges_by_key(query, edges_);
+    key_major_.assign(std::size_t{nc} * keys_, 0.0);
+    for (std::uint32_t k = 0; k < nc; ++k)
+      for (std::uint32_t key = 0; key < keys_; ++key)
+        key_major_[std::size_t{key} * nc + k] = by_component_[std::size_t{k} * keys_ + key];
+    const std::uint32_t levels = query.back().level + 1;
+    const ReachCaps caps = reach_caps(levels, levels, options);
+    caps_on_ = caps.on;
+    if (caps_on_) {
+      // level_caps' factors, per boundary key.
+      cap_.assign(keys_, std::numeric_limits<double>::infinity());
+      cap_top_.assign(keys_, 0);
+      for (std::uint32_t level = 0; level < levels; ++level) {
+        const bool capped = caps.fill < 1 || caps.depth > level;
+        const std::uint32_t piece = std::max(level, caps.depth), shift = piece - level;
+        for (std::uint32_t b = 0; b + 1 < (1u << level); ++b) {
+          const std::uint32_t key = cell_key(level, b);
+          if (!capped || std::isinf(edges_[key])) continue;
+          cap_[key] = caps.fill * edges_[key];
+          cap_top_[key] = cell_key(piece, ((b + 1) << shift) - 1);
+        }
+      }
+    }
     // add_windowed(s, r, term): the window of r (the query) over each key.
     window_a_.assign(keys_, 0.0);
     window_l_.assign(keys_, 0.0);
@@ -502,14 +603,20 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   const std::uint32_t bins = compared_bins(bins_, s.bin_count(), options_);
   const std::uint32_t wide_from = options_.drift_wide_from;
   const auto n = static_cast<std::uint32_t>(s.cell_count());
-  // The entry's a, l and compared bins, component-major over the keys.
+  const ReachCaps caps = reach_caps(query_.back().level + 1, levels_of(CompactCells{s}), options_);
+  const bool together = caps.on && caps_on_;  // capped_transports, on key-major values
+  // The entry's a, l and compared bins over the keys: value (key, k) at
+  // key * by_key + k * by_comp (key-major for capped_transports, else
+  // component-major for component_transport).
+  const std::uint32_t nc = 2 + bins, stride = (nc + 1) & ~1u;
+  const std::size_t by_key = together ? stride : 1, by_comp = together ? 1 : keys_;
   thread_local std::vector<double> entry;
-  entry.assign(std::size_t{2 + bins} * keys_, 0.0);
+  entry.assign(std::size_t{together ? stride : nc} * keys_, 0.0);
   for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
     const double step = s.step(level);
     for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
       const std::uint16_t* v = s.raw(c);
-      for (std::uint32_t k = 0; k < 2 + bins; ++k) entry[std::size_t{k} * keys_ + c] = double(v[k]) * step;
+      for (std::uint32_t k = 0; k < nc; ++k) entry[c * by_key + k * by_comp] = double(v[k]) * step;
     }
   }
   // drift_bound: ra, sa (areas), rl, sl (lengths) per level.
@@ -517,34 +624,67 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   const double* qa = by_component_.data();
   const double* ql = qa + keys_;
   const double* ea = entry.data();
-  const double* el = ea + keys_;
+  const double* el = ea + by_comp;
   for (std::uint32_t key = 0; key < keys_; ++key) {
     const auto level = static_cast<std::uint32_t>(std::bit_width(key + 1u)) - 1;
     const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2, band = band_of(level, wide_from);
     double wa = 0, wl = 0;
     for (std::uint32_t k = key - std::min(band, key - first); k <= std::min(last, key + band); ++k) {
-      wa += ea[k];
-      wl += el[k];
+      wa += ea[k * by_key];
+      wl += el[k * by_key];
     }
     ra[level] += std::min(qa[key], wa);
     rl[level] += std::min(ql[key], wl);
-    sa[level] += std::min(ea[key], window_a_[key]);
-    sl[level] += std::min(el[key], window_l_[key]);
+    sa[level] += std::min(ea[key * by_key], window_a_[key]);
+    sl[level] += std::min(el[key * by_key], window_l_[key]);
   }
   const double w = options_.w;
   double windowed = 0;
   for (std::uint32_t level = 0; level < max_rnum; ++level)
     windowed += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
   // drift_transport_bound.
-  const ReachCaps caps = reach_caps(query_.back().level + 1, levels_of(CompactCells{s}), options_);
+  double sums[k_max_stride];
+  if (together) {
+    transports_together(entry.data(), stride, nc, sums);
+  } else {
+    for (std::uint32_t k = 0; k < nc; ++k)
+      sums[k] = component_transport(by_component_.data() + std::size_t{k} * keys_, entry.data() + k * by_comp,
+                                    edges_.data(), keys_, caps, wide_from);
+  }
   std::array<double, 2> totals{};
   double binned = 0;
-  for (std::uint32_t k = 0; k < 2 + bins; ++k)
-    (k < 2 ? totals[k] : binned) +=
-        component_transport(by_component_.data() + std::size_t{k} * keys_, entry.data() + std::size_t{k} * keys_,
-                            edges_.data(), keys_, caps, wide_from);
+  for (std::uint32_t k = 0; k < nc; ++k) (k < 2 ? totals[k] : binned) += sums[k];
   const double area = bins > 0 ? options_.bin_weight * binned + (1 - options_.bin_weight) * totals[0] : totals[0];
   return std::min(windowed, w * area + (1 - w) * totals[1]);
+}
+
+// capped_transports with the stride known at compile time for the usual
+// component counts (up to 8 area bins).
+void QueryBound::transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, double* sums) const {
+  auto run = [&](auto known) {
+    capped_transports<decltype(known)::value>(key_major_.data(), 2 + bins_, entry, stride, nc, keys_, cap_.data(),
+                                              cap_top_.data(), sums);
+  };
+  switch (stride) {
+    case 2:
+      run(std::integral_constant<std::uint32_t, 2>{});
+      break;
+    case 4:
+      run(std::integral_constant<std::uint32_t, 4>{});
+      break;
+    case 6:
+      run(std::integral_constant<std::uint32_t, 6>{});
+      break;
+    case 8:
+      run(std::integral_constant<std::uint32_t, 8>{});
+      break;
+    case 10:
+      run(std::integral_constant<std::uint32_t, 10>{});
+      break;
+    default:
+      run(std::integral_constant<std::uint32_t, 0>{});
+      break;
+  }
 }
 
 // dense_bound's arithmetic, in its order, on the flat arrays.

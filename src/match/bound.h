@@ -149,6 +149,8 @@ public:
 
 private:
   double drift(const CompactRangeSums& s) const;
+  // The reach-capped transports of all components on the entry's key-major values.
+  void transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, double* sums) const;
 
   const RangeSums& query_;
   const MatchOptions& options_;
@@ -161,6 +163,13 @@ private:
   // windowed a and l sums (add_windowed's window over the query).
   std::uint32_t keys_ = 0;
   std::vector<double> by_component_, window_a_, window_l_, edges_;  // edges_: up_edges by key
+  // The same components key-major (stride 2 + bins), and per boundary key
+  // (level, b) the reach cap's factor (fill x up_edges; infinite where
+  // nothing is capped) and its top piece's key, for entries of the query's
+  // level count (the reach caps on).
+  bool caps_on_ = false;
+  std::vector<double> key_major_, cap_;
+  std::vector<std::uint32_t> cap_top_;
 };
 
 /// The bound without area bins (bin_weight 0), weight w.
