@@ -204,7 +204,14 @@ double packed_similarity(const Query& query, const PackedMrg& packed, const Entr
                          CompareScratch& scratch, double threshold, std::atomic<std::size_t>& stopped) {
   if (query.mrg->rnum() != packed.rnum())
     require_same_rnum(query.mrg->rnum(), packed.rnum(), fmt::format("the query and model '{}'", e.name));
-  packed.prepare(scratch.entry, fmt::format("model '{}' ({})", e.name, e.path));
+  static const std::string unnamed;
+  try {
+    packed.prepare(scratch.entry, unnamed);
+  } catch (const InputError& error) {
+    // Every message is "what: reason": the entry is named only when one is
+    // thrown, not formatted for each candidate.
+    throw InputError(fmt::format("model '{}' ({}){}", e.name, e.path, error.what()));
+  }
   bool stop = false;
   const double v = similarity_bounded(*query.mrg, scratch.entry, options, scratch.match, threshold, &stop);
   if (stop) stopped.fetch_add(1, std::memory_order_relaxed);

@@ -16,6 +16,21 @@ namespace {
   throw InputError(fmt::format("{}: {}", what, reason));
 }
 
+// Sorts [first, last): an insertion sort for the few entries of one node,
+// for which std::sort's call costs more than the sort; std::sort beyond 16.
+void sort_few(std::uint64_t* first, std::uint64_t* last) {
+  if (last - first > 16) {
+    std::sort(first, last);
+    return;
+  }
+  for (std::uint64_t* k = first + 1; k < last; ++k) {
+    const std::uint64_t v = *k;
+    std::uint64_t* j = k;
+    for (; j > first && j[-1] > v; --j) *j = j[-1];
+    *j = v;
+  }
+}
+
 // A CSR (off: n + 1, data, slots) of the directed entries that
 // for_each(emit) emits as emit(from, to, slot): each node's neighbours in
 // increasing id, without repeats. Counting by `from`, then a sort of each
@@ -38,7 +53,7 @@ void build_csr(std::uint32_t n, const ForEach& for_each, std::vector<std::uint32
   std::uint32_t kept = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t begin = off[i], end = off[i + 1];
-    std::sort(keys.begin() + begin, keys.begin() + end);
+    sort_few(keys.data() + begin, keys.data() + end);
     off[i] = kept;
     for (std::uint32_t k = begin; k < end; ++k) {
       if (k > begin && keys[k] >> 8 == keys[k - 1] >> 8) continue;
