@@ -186,6 +186,36 @@ TEST(SearchBound, TheReachTightensTheDefaultBound) {
   EXPECT_LT(sum_capped, 0.95 * sum_uncapped);
 }
 
+// QueryBound runs the reach-capped transports of all components at once,
+// with the stride known at compile time up to 8 bins and at run time beyond:
+// the same value bit for bit as the bound computed component by component,
+// for bin counts on both sides of that switch, up to max_area_bins.
+TEST(SearchBound, QueryBoundIsTheBoundForEveryBinCount) {
+  MatchOptions capped = preset_configuration("topomatch").match;
+  ASSERT_TRUE(capped.drift_credit);
+  MatchScratch scratch;
+  const auto pairs = random_pairs(120);
+  std::size_t together = 0;  // pairs on the path of capped_transports: both dense, one level count
+  for (std::uint32_t bins : {1u, 8u, 9u, 13u, max_area_bins}) {
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const Mrg r = with_bins(pairs[p].first, bins, p, p + 3, 0.0);
+      const Mrg s = with_bins(pairs[p].second, bins, p, p + 5, 0.5);
+      const PreparedMrg pr(r), ps(s);
+      const RangeSums sr = range_sums(pr), ss = range_sums(ps);
+      const CompactRangeSums compact(ss);
+      together +=
+          compact.dense() && sr.size() == (std::size_t{2} << sr.back().level) - 1 && sr.back().level == ss.back().level;
+      for (double reach : {1.0 / 64, 0.2, 1.0}) {
+        capped.drift_reach = reach;
+        const double bound = similarity_upper_bound(sr, compact, capped);
+        ASSERT_EQ(QueryBound(sr, capped)(compact), bound) << bins << " bins, pair " << p << ", reach " << reach;
+        ASSERT_GE(bound + 1e-12, similarity(pr, ps, capped, scratch)) << bins << " bins, pair " << p;
+      }
+    }
+  }
+  EXPECT_GT(together, 5 * pairs.size() / 4);
+}
+
 TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
   const std::vector<MatchOptions> variants = option_variants();
   MatchScratch scratch;
