@@ -23,6 +23,7 @@ void sort_few(std::uint64_t* first, std::uint64_t* last) {
     std::sort(first, last);
     return;
   }
+  if (last - first < 2) return;  // also an empty row of a null buffer: first + 1 would be UB
   for (std::uint64_t* k = first + 1; k < last; ++k) {
     const std::uint64_t v = *k;
     std::uint64_t* j = k;
