@@ -16,7 +16,8 @@ namespace topomatch {
 
 namespace {
 
-constexpr std::uint8_t k_compact_version = 1;
+constexpr std::uint8_t k_compact_version = 2;            // with the edge counts
+constexpr std::uint8_t k_compact_version_uncounted = 1;  // without them: still read
 constexpr double k_steps = 65535.0;
 
 std::uint32_t cell_key(std::uint32_t level, std::uint32_t range) { return (1u << level) - 1 + range; }
@@ -47,6 +48,11 @@ struct ExactCells {
   double a(std::size_t c) const { return s[c].a; }
   double l(std::size_t c) const { return s[c].l; }
   double bin(std::size_t c, std::uint32_t b) const { return s[c].bins[b]; }
+  // up_edges (infinite when unknown); a range without a cell has none.
+  double edges(std::size_t c) const {
+    return s[c].up_edges == RangeSum::unknown_edges ? std::numeric_limits<double>::infinity() : double(s[c].up_edges);
+  }
+  bool counted() const { return true; }
 };
 struct CompactCells {
   const CompactRangeSums& s;
@@ -56,6 +62,12 @@ struct CompactCells {
   double a(std::size_t c) const { return s.a(c); }
   double l(std::size_t c) const { return s.l(c); }
   double bin(std::size_t c, std::uint32_t b) const { return s.bin(c, b); }
+  double edges(std::size_t c) const {
+    const std::uint8_t e = s.edge_count(c);
+    return e == CompactRangeSums::unknown_count ? std::numeric_limits<double>::infinity() : double(e);
+  }
+  // Without counts (version 1) every range's count is unknown, also where there is no cell.
+  bool counted() const { return s.edge_counts() != nullptr; }
 };
 
 // The bound of bound.h over two sorted lists of cells; `bins` bins compared
@@ -274,9 +286,8 @@ double component_transport(const double* rk, const double* sk, const double* edg
 
 // component_transport with caps.on for `nc` components at once, key-major
 // (value of key k, component c at k * stride + c; nc <= stride, even): q the
-// query's (R's) components (stride q_stride), e the entry's (S's), `cap` per
-// boundary key fill x R's up_edges (infinite: uncapped), `top` per boundary
-// key its top piece's key; sums[c] = the transport of component c. The same
+// query's (R's) components (stride q_stride), e the entry's (S's), bc the
+// boundaries' caps (boundary_factor); sums[c] = the transport of component c. The same
 // minima, differences and sums in the same order as component_transport's,
 // component by component, without its branches: a step it skips (x[i] == 0)
 // moves min(0, ...) = +0 here, which changes neither x, y nor a sum of values
@@ -285,9 +296,29 @@ double component_transport(const double* rk, const double* sk, const double* edg
 // stride when known at compile time (0: `stride`, at most k_max_stride).
 constexpr std::uint32_t k_max_stride = 2 + max_area_bins + 1;
 
+struct BoundaryCaps {
+  const double* cap;           // per boundary key: fill x the query's count (infinite: uncapped or unknown)
+  const double* fill;          // per boundary key: the fill where the level is capped, else 0
+  const std::uint32_t* top;    // per boundary key: its top piece's key
+  const std::uint8_t* counts;  // the entry's edge counts by cell (null: none known)
+  std::uint32_t cells;         // the entry's cells (a key beyond them has no edge)
+};
+
+// The factor of boundary `key`: fill x min(the query's, the entry's count)
+// as level_caps computes it (min(fill x a, fill x b) = fill x min(a, b):
+// rounding is monotone), infinite where nothing is capped.
+inline double boundary_factor(const BoundaryCaps& bc, std::uint32_t key) {
+  double f = bc.cap[key];
+  if (bc.counts && bc.fill[key] > 0) {
+    const std::uint8_t count = key < bc.cells ? bc.counts[key] : 0;
+    if (count != CompactRangeSums::unknown_count) f = std::min(f, bc.fill[key] * double(count));
+  }
+  return f;
+}
+
 template <std::uint32_t S>
 void capped_transports(const double* q, std::uint32_t q_stride, const double* e, std::uint32_t stride, std::uint32_t nc,
-                       std::uint32_t keys, const double* cap, const std::uint32_t* top, double* sums) {
+                       std::uint32_t keys, const BoundaryCaps& bc, double* sums) {
   constexpr std::uint32_t size = S ? S : k_max_stride;
   const std::uint32_t w = S ? S : stride;
   constexpr double none = std::numeric_limits<double>::infinity();
@@ -309,11 +340,11 @@ void capped_transports(const double* q, std::uint32_t q_stride, const double* e,
       // level_caps of boundary i (ranges i | i + 1): up between R's i and
       // S's i + 1, down (used by step i + 1) between S's i and R's i + 1.
       double next_down[size];
-      if (has_above && !std::isinf(cap[key])) {
-        const double f = cap[key];
-        const double* qt = q + std::size_t{top[key]} * q_stride;
+      const double f = has_above ? boundary_factor(bc, key) : 0.0;
+      if (has_above && !std::isinf(f)) {
+        const double* qt = q + std::size_t{bc.top[key]} * q_stride;
         const double* qb = qt + q_stride;
-        const double* et = e + std::size_t{top[key]} * stride;
+        const double* et = e + std::size_t{bc.top[key]} * stride;
         const double* eb = et + stride;
         for (std::uint32_t c = 0; c < w; ++c) {
           up[c] = c < nc ? f * std::min(qt[c], eb[c]) : 0.0;
@@ -358,11 +389,23 @@ void by_key(const C& cells, std::uint32_t k, std::vector<double>& out) {
     out[cells.key(c)] = k == 0 ? cells.a(c) : k == 1 ? cells.l(c) : cells.bin(c, k - 2);
 }
 
-// R's up_edges by key (0 where there is no cell, infinite when not counted).
-void edges_by_key(const RangeSums& r, std::vector<double>& out) {
-  for (const RangeSum& cell : r)
-    out[cell_key(cell.level, cell.range)] =
-        cell.up_edges == RangeSum::unknown_edges ? std::numeric_limits<double>::infinity() : double(cell.up_edges);
+// The up_edges of `cells` by key: 0 where there is no cell (if counted),
+// infinite when not known.
+template <class C>
+void edges_by_key(const C& cells, std::vector<double>& out) {
+  if (!cells.counted()) std::fill(out.begin(), out.end(), std::numeric_limits<double>::infinity());
+  for (std::size_t c = 0; c < cells.size(); ++c) out[cells.key(c)] = cells.edges(c);
+}
+
+// The most credit edges per boundary by key: min(R's, S's) (bound.h).
+template <class S>
+void both_edges_by_key(const ExactCells& r, const S& s, std::vector<double>& out) {
+  thread_local std::vector<double> other;
+  out.assign(out.size(), 0.0);
+  edges_by_key(r, out);
+  other.assign(out.size(), 0.0);
+  edges_by_key(s, other);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::min(out[k], other[k]);
 }
 
 // A bound under the drift credit, at most drift_bound's: what the matcher
@@ -381,8 +424,8 @@ double drift_transport_bound(const ExactCells& r, const S& s, double w, std::uin
   const std::uint32_t keys =
       caps.on ? (1u << levels_of(r)) - 1
               : std::max(r.size() ? r.key(r.size() - 1) + 1 : 0u, s.size() ? s.key(s.size() - 1) + 1 : 0u);
-  edges.assign(keys, 0.0);
-  edges_by_key(r.s, edges);
+  edges.resize(keys);
+  both_edges_by_key(r, s, edges);
   std::array<double, 2> totals{};  // a, l
   double binned = 0;
   for (std::uint32_t k = 0; k < 2 + bins; ++k) {
@@ -456,13 +499,19 @@ CompactRangeSums::CompactRangeSums(const RangeSums& sums) {
   for (double m : largest) steps_.push_back(step_for(m));
   if (!dense)
     for (const RangeSum& cell : sums) keys_.push_back(static_cast<std::uint16_t>(cell_key(cell.level, cell.range)));
-  values_.reserve(sums.size() * (bin_count_ + 2));
+  cells_ = static_cast<std::uint32_t>(sums.size());
+  values_.reserve(sums.size() * (bin_count_ + 2) + (sums.size() + 1) / 2);
   for (const RangeSum& cell : sums) {
     const float step = steps_[cell.level];
     values_.push_back(steps_of(cell.a, step));
     values_.push_back(steps_of(cell.l, step));
     for (double b : cell.bins) values_.push_back(steps_of(b, step));
   }
+  values_.resize(values_.size() + (sums.size() + 1) / 2, 0);
+  counted_ = true;
+  auto* counts = reinterpret_cast<std::uint8_t*>(values_.data() + sums.size() * (bin_count_ + 2));
+  for (std::size_t c = 0; c < sums.size(); ++c)
+    counts[c] = static_cast<std::uint8_t>(std::min<std::uint32_t>(sums[c].up_edges, unknown_count));
 }
 
 std::vector<std::byte> CompactRangeSums::bytes() const {
@@ -477,7 +526,9 @@ std::vector<std::byte> CompactRangeSums::bytes() const {
   put(cell_count(), 4);
   put(keys_.empty() ? 0 : 1, 1);
   for (std::uint16_t k : keys_) put(k, 2);
-  for (std::uint16_t v : values_) put(v, 2);
+  const std::size_t n = std::size_t{cells_} * (bin_count_ + 2);
+  for (std::size_t k = 0; k < n; ++k) put(values_[k], 2);
+  for (std::size_t c = 0; c < cells_; ++c) put(edge_count(c), 1);
   return out;
 }
 
@@ -491,8 +542,13 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
     pos += std::size_t(n);
     return v;
   };
-  if (get(1) != k_compact_version) fail("unknown version");
+  const std::uint64_t version = get(1);
+  if (version != k_compact_version && version != k_compact_version_uncounted)
+    fail(fmt::format("format version {} is not supported (this topomatch reads versions {} and {}){}", version,
+                     k_compact_version_uncounted, k_compact_version,
+                     version > k_compact_version ? "; it was written by a newer topomatch" : ""));
   CompactRangeSums out;
+  out.counted_ = version == k_compact_version;
   out.bin_count_ = static_cast<std::uint32_t>(get(1));
   if (out.bin_count_ > max_area_bins) fail(fmt::format("{} area bins", out.bin_count_));
   const std::uint64_t levels = get(1);
@@ -504,16 +560,26 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
   }
   const std::uint64_t cells = get(4), width = out.bin_count_ + 2;
   const bool keyed = get(1) != 0;
-  if (cells * (width + (keyed ? 1 : 0)) * 2 != bytes.size() - pos)
+  if (cells > 0xffff || cells * ((width + (keyed ? 1 : 0)) * 2 + (out.counted_ ? 1 : 0)) != bytes.size() - pos)
     fail(fmt::format("{} cells do not fill {} bytes", cells, bytes.size()));
+  out.cells_ = static_cast<std::uint32_t>(cells);
   if (keyed)
     for (std::uint64_t c = 0; c < cells; ++c) out.keys_.push_back(static_cast<std::uint16_t>(get(2)));
-  out.values_.resize(cells * width);
-  for (std::uint16_t& v : out.values_) v = static_cast<std::uint16_t>(get(2));
+  out.values_.resize(cells * width + (out.counted_ ? (cells + 1) / 2 : 0));
+  for (std::size_t k = 0; k < cells * width; ++k) out.values_[k] = static_cast<std::uint16_t>(get(2));
+  if (out.counted_) {
+    auto* counts = reinterpret_cast<std::uint8_t*>(out.values_.data() + cells * width);
+    for (std::size_t c = 0; c < cells; ++c) counts[c] = static_cast<std::uint8_t>(get(1));
+  }
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint32_t level = static_cast<std::uint32_t>(std::bit_width(out.key(c) + 1u)) - 1;
     if (level >= levels || (c > 0 && out.key(c) <= out.key(c - 1)))
       fail("cell keys are not increasing or beyond the levels");
+    // No R-edge leads to a range without a node (nor beyond the level's last).
+    const bool next = c + 1 < cells && out.key(c + 1) == out.key(c) + 1 && out.key(c) + 2 < (2u << level);
+    const std::uint8_t e = out.edge_count(c);
+    if (!next && e != 0 && e != unknown_count)
+      fail(fmt::format("cell {} counts {} R-edges to a range that holds no node", c, e));
   }
   return out;
 }
@@ -550,7 +616,7 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
       for (std::uint32_t b = 0; b < bins_; ++b) by_component_[std::size_t{2 + b} * keys_ + c] = query[c].bins[b];
     }
     edges_.assign(keys_, 0.0);
-    edges_by_key(query, edges_);
+    edges_by_key(ExactCells{query}, edges_);
     key_major_.assign(std::size_t{nc} * keys_, 0.0);
     for (std::uint32_t k = 0; k < nc; ++k)
       for (std::uint32_t key = 0; key < keys_; ++key)
@@ -559,17 +625,19 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
     const ReachCaps caps = reach_caps(levels, levels, options);
     caps_on_ = caps.on;
     if (caps_on_) {
-      // level_caps' factors, per boundary key.
+      // level_caps' factors with the query's counts, its fill and pieces, per boundary key.
       cap_.assign(keys_, std::numeric_limits<double>::infinity());
+      cap_fill_.assign(keys_, 0.0);
       cap_top_.assign(keys_, 0);
       for (std::uint32_t level = 0; level < levels; ++level) {
         const bool capped = caps.fill < 1 || caps.depth > level;
         const std::uint32_t piece = std::max(level, caps.depth), shift = piece - level;
         for (std::uint32_t b = 0; b + 1 < (1u << level); ++b) {
           const std::uint32_t key = cell_key(level, b);
-          if (!capped || std::isinf(edges_[key])) continue;
-          cap_[key] = caps.fill * edges_[key];
+          if (!capped) continue;
+          cap_fill_[key] = caps.fill;
           cap_top_[key] = cell_key(piece, ((b + 1) << shift) - 1);
+          if (!std::isinf(edges_[key])) cap_[key] = caps.fill * edges_[key];
         }
       }
     }
@@ -645,7 +713,7 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   // drift_transport_bound.
   double sums[k_max_stride];
   if (together) {
-    transports_together(entry.data(), stride, nc, sums);
+    transports_together(entry.data(), stride, nc, s, sums);
   } else {
     for (std::uint32_t k = 0; k < nc; ++k)
       sums[k] = component_transport(by_component_.data() + std::size_t{k} * keys_, entry.data() + k * by_comp,
@@ -660,10 +728,12 @@ double QueryBound::drift(const CompactRangeSums& s) const {
 
 // capped_transports with the stride known at compile time for the usual
 // component counts (up to 8 area bins).
-void QueryBound::transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, double* sums) const {
+void QueryBound::transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc,
+                                     const CompactRangeSums& s, double* sums) const {
+  const BoundaryCaps bc{cap_.data(), cap_fill_.data(), cap_top_.data(), s.edge_counts(),
+                        static_cast<std::uint32_t>(s.cell_count())};
   auto run = [&](auto known) {
-    capped_transports<decltype(known)::value>(key_major_.data(), 2 + bins_, entry, stride, nc, keys_, cap_.data(),
-                                              cap_top_.data(), sums);
+    capped_transports<decltype(known)::value>(key_major_.data(), 2 + bins_, entry, stride, nc, keys_, bc, sums);
   };
   switch (stride) {
     case 2:

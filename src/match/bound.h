@@ -33,20 +33,24 @@ using RangeSums = std::vector<RangeSum>;
 /// The range sums of an MRG; O(nodes x bins).
 RangeSums range_sums(const PreparedMrg& mrg);
 
-/// Range sums in 2 x (2 + bins) bytes per (level, range), for a resident
-/// search index: each value is stored as a 16-bit multiple of one step per
-/// level (the level's largest value / 65535), rounded up, so that the bound
-/// computed from them is still >= SIM (and above the exact bound by at most
-/// one step per value). The (level, range) keys are stored only when some
-/// range between the first and the last holds no node (a connected surface
-/// has a node in every range).
+/// Range sums in 2 x (2 + bins) + 1 bytes per (level, range), for a
+/// resident search index: each value is stored as a 16-bit multiple of one
+/// step per level (the level's largest value / 65535), rounded up, so that
+/// the bound computed from them is still >= SIM (and above the exact bound by
+/// at most one step per value), and RangeSum::up_edges in one byte,
+/// unknown_count (255) when it is not known or above 254 (the bound then uses
+/// the other side's count only: a saturated byte is never a count). The
+/// (level, range) keys are stored only when some range between the first and
+/// the last holds no node (a connected surface has a node in every range).
+/// Format version 2; version 1 (no edge counts: every count unknown) is
+/// still read.
 class CompactRangeSums {
 public:
   CompactRangeSums() = default;
   /// Precondition: every value finite and >= 0 (as PreparedMrg guarantees).
   explicit CompactRangeSums(const RangeSums& sums);
 
-  std::size_t cell_count() const { return values_.size() / (bin_count_ + 2); }
+  std::size_t cell_count() const { return cells_; }
   std::uint32_t bin_count() const { return bin_count_; }
   /// Heap bytes held.
   std::size_t memory() const {
@@ -54,10 +58,11 @@ public:
            steps_.capacity() * sizeof(float);
   }
 
-  /// Serialised form (for a database index): version, bin count, steps, keys, values.
+  /// Serialised form (for a database index): version, bin count, steps, keys, values, edge counts.
   std::vector<std::byte> bytes() const;
-  /// Reads bytes(); checks the version, counts, keys (increasing, below
-  /// 2^max_rnum - 1) and the steps. Throws InputError naming `what`.
+  /// Reads bytes() of version 1 or 2; checks the version, counts, keys
+  /// (increasing, below 2^max_rnum - 1), the steps and the edge counts (0 or
+  /// unknown where the level has no next range). Throws InputError naming `what`.
   static CompactRangeSums from_bytes(std::span<const std::byte> bytes, const std::string& what);
 
   /// Cell c: key (2^level - 1 + range) and the rounded-up values.
@@ -70,16 +75,28 @@ public:
   /// The raw values of cell c (a, l, bins, in steps) and the step of a level.
   const std::uint16_t* raw(std::size_t c) const { return values_.data() + c * (bin_count_ + 2); }
   double step(std::uint32_t level) const { return level < steps_.size() ? double(steps_[level]) : 0.0; }
+  /// R-edges from cell c's nodes to range + 1 (RangeSum::up_edges), or
+  /// unknown_count; all unknown when read from version 1 bytes.
+  std::uint8_t edge_count(std::size_t c) const { return counted_ ? counts()[c] : unknown_count; }
+  /// The edge counts of all cells, or null when none are known (version 1).
+  const std::uint8_t* edge_counts() const { return counted_ ? counts() : nullptr; }
+  static constexpr std::uint8_t unknown_count = 0xff;
 
 private:
   double value(std::size_t c, std::size_t k) const {
     const std::uint32_t level = static_cast<std::uint32_t>(std::bit_width(key(c) + 1u)) - 1;
     return double(values_[c * (bin_count_ + 2) + k]) * double(steps_[level]);
   }
-  std::uint32_t bin_count_ = 0;
+  // The edge counts, one byte per cell, held after the cells' values (one heap block).
+  const std::uint8_t* counts() const {
+    return reinterpret_cast<const std::uint8_t*>(values_.data() + std::size_t{cells_} * (bin_count_ + 2));
+  }
+  std::uint32_t cells_ = 0;
+  std::uint16_t bin_count_ = 0;
+  bool counted_ = false;               // edge counts held (else all unknown)
   std::vector<float> steps_;           // per level
   std::vector<std::uint16_t> keys_;    // empty when the keys are 0, 1, 2, ...
-  std::vector<std::uint16_t> values_;  // per cell: a, l, bins
+  std::vector<std::uint16_t> values_;  // per cell: a, l, bins; then the edge counts, 2 per value
 };
 
 /// Upper bound on SIM(R, S) (section 5). Matched R-nodes share level and
@@ -117,19 +134,21 @@ private:
 /// (bottom of r + 1). The cap is per edge, and one element can have edges to
 /// several (a body and two legs), so the boundary's total is not bounded by
 /// the pieces alone: but every edge of the credit is an R-edge between the
-/// two elements' nodes in both MRGs, so a boundary has at most E of them, E
-/// the R-edges of R across it (RangeSum::up_edges, counted by range_sums),
-/// and the credit between R's range r and S's r + 1 is at most fill E
-/// min(T_R, B_S), between S's r and R's r + 1 at most fill E min(T_S, B_R).
-/// The transport (1) then lets R_r meet S_{r+1} and S_{r-1} only up to those
-/// caps; leftmost-first stays optimal (S_{r-1} has no later chance; a unit
-/// of S_r or S_{r+1} that a later R took is given back to it over an
-/// uncapped or the same edge). The caps apply when both MRGs have one rnum,
-/// drift_wide_from is beyond it and drift_either_edge is off (an edge of
-/// either MRG would need S's edge count); otherwise, or when R's edges are
-/// unknown (RangeSum::unknown_edges), the transport is uncapped as above.
-/// Compact (rounded-up) pieces only raise the caps. Only R's edge counts
-/// enter, so the bound need not be symmetric; either order is >= SIM.
+/// two elements' nodes in both MRGs (disjoint elements: distinct pairs of
+/// elements, distinct R-edges), so a boundary has at most E = min(E_R, E_S)
+/// of them, E_R and E_S the R-edges of R and of S across it
+/// (RangeSum::up_edges, counted by range_sums; CompactRangeSums::edge_count;
+/// a side without a cell there has none; an unknown count leaves the other
+/// side's, both unknown: no cap), and the credit between R's range r and S's
+/// r + 1 is at most fill E min(T_R, B_S), between S's r and R's r + 1 at most
+/// fill E min(T_S, B_R). The transport (1) then lets R_r meet S_{r+1} and
+/// S_{r-1} only up to those caps; leftmost-first stays optimal (S_{r-1} has
+/// no later chance; a unit of S_r or S_{r+1} that a later R took is given
+/// back to it over an uncapped or the same edge). The caps apply when both
+/// MRGs have one rnum, drift_wide_from is beyond it and drift_either_edge is
+/// off (an edge of either MRG is not an edge of both); otherwise the
+/// transport is uncapped as above. Compact (rounded-up) pieces only raise the
+/// caps. Either argument order is >= SIM.
 /// O((2 + bins) x (ranges of R + ranges of S)).
 double similarity_upper_bound(const RangeSums& r, const RangeSums& s, const MatchOptions& options);
 /// The same with the entry's sums compact (rounded up: the bound only grows).
@@ -150,7 +169,8 @@ public:
 private:
   double drift(const CompactRangeSums& s) const;
   // The reach-capped transports of all components on the entry's key-major values.
-  void transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, double* sums) const;
+  void transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, const CompactRangeSums& s,
+                           double* sums) const;
 
   const RangeSums& query_;
   const MatchOptions& options_;
@@ -164,11 +184,12 @@ private:
   std::uint32_t keys_ = 0;
   std::vector<double> by_component_, window_a_, window_l_, edges_;  // edges_: up_edges by key
   // The same components key-major (stride 2 + bins), and per boundary key
-  // (level, b) the reach cap's factor (fill x up_edges; infinite where
-  // nothing is capped) and its top piece's key, for entries of the query's
-  // level count (the reach caps on).
+  // (level, b) the reach cap's factor with the query's count (fill x
+  // up_edges; infinite where nothing is capped or the count is unknown), the
+  // fill where the level is capped (0 where not) and its top piece's key,
+  // for entries of the query's level count (the reach caps on).
   bool caps_on_ = false;
-  std::vector<double> key_major_, cap_;
+  std::vector<double> key_major_, cap_, cap_fill_;
   std::vector<std::uint32_t> cap_top_;
 };
 

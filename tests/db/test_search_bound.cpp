@@ -7,11 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "common/error.h"
 #include "db/preset.h"
 #include "db/search.h"
 #include "fixtures/synthetic.h"
@@ -106,21 +109,45 @@ std::vector<std::pair<Mrg, Mrg>> random_pairs(std::size_t count) {
   return pairs;
 }
 
+// The version 1 bytes of `s` (compact sums without the edge counts), as
+// written before the counts were stored.
+std::vector<std::byte> version1_bytes(const CompactRangeSums& s) {
+  std::vector<std::byte> b = s.bytes();
+  EXPECT_EQ(std::to_integer<int>(b[0]), 2);
+  b[0] = std::byte{1};
+  b.resize(b.size() - s.cell_count());
+  return b;
+}
+
+// Both sides' edge counts enter (the entry's compact sums and the exact sums
+// of either order), and with the entry's counts unknown (version 1 bytes) only
+// the query's.
 void expect_bounded(const Mrg& r, const Mrg& s, const std::vector<MatchOptions>& variants, MatchScratch& scratch,
                     const std::string& label) {
   const PreparedMrg pr(r), ps(s);
   const RangeSums sr = range_sums(pr), ss = range_sums(ps);
   const CompactRangeSums compact(ss);
+  const CompactRangeSums read = CompactRangeSums::from_bytes(compact.bytes(), label);
+  const CompactRangeSums uncounted = CompactRangeSums::from_bytes(version1_bytes(compact), label);
+  ASSERT_EQ(uncounted.edge_counts(), nullptr);
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const double sim = similarity(pr, ps, variants[v], scratch);
     const double exact = similarity_upper_bound(sr, ss, variants[v]);
     ASSERT_GE(exact + 1e-12, sim) << label << ", options variant " << v;
     const double from_compact = similarity_upper_bound(sr, compact, variants[v]);
+    EXPECT_GE(from_compact + 1e-12, sim) << label << ", options variant " << v << " (the entry's counts)";
     ASSERT_GE(from_compact + 1e-12, exact) << label << ", options variant " << v;
-    // The search's QueryBound gives the same value bit for bit.
+    // The search's QueryBound gives the same value bit for bit, also on the read bytes.
     ASSERT_EQ(QueryBound(sr, variants[v])(compact), from_compact) << label << ", options variant " << v;
+    ASSERT_EQ(QueryBound(sr, variants[v])(read), from_compact) << label << ", options variant " << v;
+    // Without the entry's counts: only the query's, never lower.
+    const double query_counts = similarity_upper_bound(sr, uncounted, variants[v]);
+    ASSERT_EQ(QueryBound(sr, variants[v])(uncounted), query_counts) << label << ", options variant " << v;
+    ASSERT_GE(query_counts + 1e-12, from_compact) << label << ", options variant " << v;
     // Either argument order bounds the same SIM.
     ASSERT_GE(similarity_upper_bound(ss, sr, variants[v]) + 1e-12, sim) << label << ", options variant " << v;
+    ASSERT_GE(similarity_upper_bound(ss, CompactRangeSums(sr), variants[v]) + 1e-12, sim)
+        << label << ", options variant " << v;
   }
 }
 
@@ -146,8 +173,9 @@ TEST(SearchBound, AtLeastSimOnRandomPairsWithAreaBins) {
 
 // The reach caps (bound.h) lower the bound under the default preset: never
 // above the bound that ignores the reach (reach 1, or the same sums with the
-// R-edges not counted, which is that bound bit for bit), and strictly below
-// it on most pairs, jittered or unrelated.
+// R-edges of neither side counted, which is that bound bit for bit), and
+// strictly below it on most pairs, jittered or unrelated; the entry's counts
+// (min(E_R, E_S) per boundary) lower it further on many pairs.
 TEST(SearchBound, TheReachTightensTheDefaultBound) {
   const MatchOptions capped = preset_configuration("topomatch").match;
   ASSERT_TRUE(capped.drift_credit);
@@ -155,35 +183,55 @@ TEST(SearchBound, TheReachTightensTheDefaultBound) {
   MatchOptions uncapped = capped;
   uncapped.drift_reach = 1.0;
   const auto pairs = random_pairs(400);
-  std::size_t tighter = 0, dense = 0;
-  double sum_capped = 0, sum_uncapped = 0;
+  std::size_t tighter = 0, tighter_by_entry = 0, dense = 0;
+  double sum_capped = 0, sum_uncapped = 0, sum_query_counts = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const PreparedMrg pr(pairs[p].first), ps(pairs[p].second);
     const RangeSums sr = range_sums(pr), ss = range_sums(ps);
     const CompactRangeSums compact(ss);
+    const CompactRangeSums entry_uncounted = CompactRangeSums::from_bytes(version1_bytes(compact), "v1");
     RangeSums uncounted = sr;
     for (RangeSum& cell : uncounted) cell.up_edges = RangeSum::unknown_edges;
     const double old_bound = similarity_upper_bound(sr, compact, uncapped);
     const double bound = similarity_upper_bound(sr, compact, capped);
     ASSERT_LE(bound, old_bound) << "pair " << p;
-    // Uncounted edges cap only boundaries next to a cell R lacks (no R-edge
-    // there): on R's dense sums nothing.
-    const double no_edges = similarity_upper_bound(uncounted, compact, capped);
-    ASSERT_EQ(QueryBound(uncounted, capped)(compact), no_edges) << "pair " << p;
-    ASSERT_LE(no_edges, old_bound) << "pair " << p;
-    ASSERT_GE(no_edges, bound) << "pair " << p;
+    // The query's counts only (the entry's unknown, as read from version 1).
+    const double query_counts = similarity_upper_bound(sr, entry_uncounted, capped);
+    ASSERT_GE(query_counts + 1e-12, bound) << "pair " << p;
+    ASSERT_LE(query_counts, old_bound) << "pair " << p;
+    // The entry's counts only.
+    const double entry_counts = similarity_upper_bound(uncounted, compact, capped);
+    ASSERT_EQ(QueryBound(uncounted, capped)(compact), entry_counts) << "pair " << p;
+    ASSERT_LE(entry_counts, old_bound) << "pair " << p;
+    ASSERT_GE(entry_counts + 1e-12, bound) << "pair " << p;
+    // Counts of neither side cap only boundaries next to a cell R lacks (no
+    // R-edge there): on R's dense sums nothing.
+    const double no_edges = similarity_upper_bound(uncounted, entry_uncounted, capped);
+    ASSERT_EQ(QueryBound(uncounted, capped)(entry_uncounted), no_edges) << "pair " << p;
+    ASSERT_GE(no_edges + 1e-12, query_counts) << "pair " << p;
+    ASSERT_GE(no_edges + 1e-12, entry_counts) << "pair " << p;
     const bool is_dense = sr.size() == (std::size_t{2} << sr.back().level) - 1;
     dense += is_dense;
     if (is_dense) {
       ASSERT_EQ(no_edges, old_bound) << "pair " << p;
     }
+    // The exact sums of both sides: both counts too.
+    ASSERT_LE(similarity_upper_bound(sr, ss, capped), similarity_upper_bound(uncounted, ss, capped)) << "pair " << p;
     tighter += bound < old_bound - 1e-9;
+    tighter_by_entry += bound < query_counts - 1e-9;
     sum_capped += bound;
     sum_uncapped += old_bound;
+    sum_query_counts += query_counts;
   }
   EXPECT_GT(dense, pairs.size() / 4);
   EXPECT_GT(tighter, pairs.size() / 2);
   EXPECT_LT(sum_capped, 0.95 * sum_uncapped);
+  EXPECT_GT(tighter_by_entry, pairs.size() / 10);
+  EXPECT_LT(sum_capped, sum_query_counts);
+  std::printf(
+      "reach caps: %zu of %zu pairs tighter; with the entry's counts %zu tighter than with the query's only; "
+      "sums %.3f (both counts) %.3f (query's) %.3f (uncapped)\n",
+      tighter, pairs.size(), tighter_by_entry, sum_capped, sum_query_counts, sum_uncapped);
 }
 
 // QueryBound runs the reach-capped transports of all components at once,
@@ -224,6 +272,57 @@ TEST(SearchBound, AtLeastSimOnGeneratedPairs) {
   for (std::size_t i = 0; i < mrgs.size(); ++i)
     for (std::size_t j = i + 1; j < mrgs.size(); j += 3)
       expect_bounded(mrgs[i], mrgs[j], variants, scratch, "s" + std::to_string(i) + " vs s" + std::to_string(j));
+}
+
+// The compact sums' edge counts (format version 2): read back as written,
+// above 254 stored as unknown (never as a count), a count where the level has
+// no next range refused; version 1 bytes read without counts; a later
+// version refused saying so.
+TEST(SearchBound, CompactSumsStoreTheEdgeCountsAndReadVersionOne) {
+  const PreparedMrg p(synthetic_mrg(3));
+  RangeSums sums = range_sums(p);
+  ASSERT_GT(sums.size(), 3u);
+  sums[1].up_edges = 300;
+  sums[2].up_edges = RangeSum::unknown_edges;
+  const CompactRangeSums compact(sums);
+  const std::vector<std::byte> bytes = compact.bytes();
+  const CompactRangeSums read = CompactRangeSums::from_bytes(bytes, "v2");
+  ASSERT_NE(read.edge_counts(), nullptr);
+  std::size_t counted = 0;
+  for (std::size_t c = 0; c < sums.size(); ++c) {
+    const std::uint8_t expected = c == 1 || c == 2 ? CompactRangeSums::unknown_count : sums[c].up_edges;
+    EXPECT_EQ(read.edge_count(c), expected) << "cell " << c;
+    EXPECT_EQ(compact.edge_count(c), expected) << "cell " << c;
+    counted += expected > 0 && expected != CompactRangeSums::unknown_count;
+  }
+  EXPECT_GT(counted, 3u);
+  EXPECT_EQ(read.bytes(), bytes);
+  const CompactRangeSums old = CompactRangeSums::from_bytes(version1_bytes(compact), "v1");
+  EXPECT_EQ(old.edge_counts(), nullptr);
+  EXPECT_EQ(old.edge_count(0), CompactRangeSums::unknown_count);
+  EXPECT_EQ(old.cell_count(), compact.cell_count());
+  EXPECT_EQ(old.a(5), compact.a(5));
+  // Version 1 bytes are not read as version 2, nor the reverse.
+  std::vector<std::byte> wrong = version1_bytes(compact);
+  wrong[0] = std::byte{2};
+  EXPECT_THROW(CompactRangeSums::from_bytes(wrong, "v1 as v2"), InputError);
+  wrong = bytes;
+  wrong[0] = std::byte{1};
+  EXPECT_THROW(CompactRangeSums::from_bytes(wrong, "v2 as v1"), InputError);
+  wrong = bytes;
+  wrong[0] = std::byte{3};
+  try {
+    (void)CompactRangeSums::from_bytes(wrong, "v3");
+    ADD_FAILURE() << "version 3 was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 3 is not supported"), std::string::npos) << e.what();
+  }
+  // Cell 0 (level 0, one range) has no next range: a count there is refused.
+  wrong = bytes;
+  wrong[wrong.size() - compact.cell_count()] = std::byte{1};
+  EXPECT_THROW(CompactRangeSums::from_bytes(wrong, "count at level 0"), InputError);
+  wrong[wrong.size() - compact.cell_count()] = std::byte{CompactRangeSums::unknown_count};
+  EXPECT_NO_THROW(CompactRangeSums::from_bytes(wrong, "unknown at level 0"));
 }
 
 // The running bound of match/running_bound.h (similarity_bounded): never
