@@ -670,51 +670,23 @@ QueryBound::QueryBound(const RangeSums& query, const MatchOptions& options) : qu
 double QueryBound::drift(const CompactRangeSums& s) const {
   const std::uint32_t bins = compared_bins(bins_, s.bin_count(), options_);
   const std::uint32_t wide_from = options_.drift_wide_from;
-  const auto n = static_cast<std::uint32_t>(s.cell_count());
-  const ReachCaps caps = reach_caps(query_.back().level + 1, levels_of(CompactCells{s}), options_);
-  const bool together = caps.on && caps_on_;  // capped_transports, on key-major values
+  // capped_transports on key-major values when the reach caps are on (the
+  // query's caps_on_ and the same level count: reach_caps(...).on).
+  const bool together = caps_on_ && levels_of(CompactCells{s}) == query_.back().level + 1;
   // The entry's a, l and compared bins over the keys: value (key, k) at
   // key * by_key + k * by_comp (key-major for capped_transports, else
   // component-major for component_transport).
   const std::uint32_t nc = 2 + bins, stride = (nc + 1) & ~1u;
   const std::size_t by_key = together ? stride : 1, by_comp = together ? 1 : keys_;
   thread_local std::vector<double> entry;
-  entry.assign(std::size_t{together ? stride : nc} * keys_, 0.0);
-  for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
-    const double step = s.step(level);
-    for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
-      const std::uint16_t* v = s.raw(c);
-      for (std::uint32_t k = 0; k < nc; ++k) entry[c * by_key + k * by_comp] = double(v[k]) * step;
-    }
-  }
-  // drift_bound: ra, sa (areas), rl, sl (lengths) per level.
-  std::array<double, max_rnum> ra{}, sa{}, rl{}, sl{};
-  const double* qa = by_component_.data();
-  const double* ql = qa + keys_;
-  const double* ea = entry.data();
-  const double* el = ea + by_comp;
-  for (std::uint32_t key = 0; key < keys_; ++key) {
-    const auto level = static_cast<std::uint32_t>(std::bit_width(key + 1u)) - 1;
-    const std::uint32_t first = (1u << level) - 1, last = (2u << level) - 2, band = band_of(level, wide_from);
-    double wa = 0, wl = 0;
-    for (std::uint32_t k = key - std::min(band, key - first); k <= std::min(last, key + band); ++k) {
-      wa += ea[k * by_key];
-      wl += el[k * by_key];
-    }
-    ra[level] += std::min(qa[key], wa);
-    rl[level] += std::min(ql[key], wl);
-    sa[level] += std::min(ea[key * by_key], window_a_[key]);
-    sl[level] += std::min(el[key * by_key], window_l_[key]);
-  }
-  const double w = options_.w;
-  double windowed = 0;
-  for (std::uint32_t level = 0; level < max_rnum; ++level)
-    windowed += w * std::min(ra[level], sa[level]) + (1 - w) * std::min(rl[level], sl[level]);
+  decode_entry(s, together, nc, stride, entry);
+  const double windowed = windowed_bound(entry.data(), by_key, by_comp);
   // drift_transport_bound.
   double sums[k_max_stride];
   if (together) {
     transports_together(entry.data(), stride, nc, s, sums);
   } else {
+    const ReachCaps caps = reach_caps(query_.back().level + 1, levels_of(CompactCells{s}), options_);
     for (std::uint32_t k = 0; k < nc; ++k)
       sums[k] = component_transport(by_component_.data() + std::size_t{k} * keys_, entry.data() + k * by_comp,
                                     edges_.data(), keys_, caps, wide_from);
@@ -722,8 +694,81 @@ double QueryBound::drift(const CompactRangeSums& s) const {
   std::array<double, 2> totals{};
   double binned = 0;
   for (std::uint32_t k = 0; k < nc; ++k) (k < 2 ? totals[k] : binned) += sums[k];
+  const double w = options_.w;
   const double area = bins > 0 ? options_.bin_weight * binned + (1 - options_.bin_weight) * totals[0] : totals[0];
   return std::min(windowed, w * area + (1 - w) * totals[1]);
+}
+
+// The entry's nc components decoded over the query's keys (0 beyond its
+// cells): key-major with `stride` (its padding component 0) when `key_major`,
+// else component-major.
+void QueryBound::decode_entry(const CompactRangeSums& s, bool key_major, std::uint32_t nc, std::uint32_t stride,
+                              std::vector<double>& entry) const {
+  const auto n = static_cast<std::uint32_t>(s.cell_count());
+  if (!key_major) {
+    entry.assign(std::size_t{nc} * keys_, 0.0);
+    for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
+      const double step = s.step(level);
+      for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
+        const std::uint16_t* v = s.raw(c);
+        for (std::uint32_t k = 0; k < nc; ++k) entry[c + std::size_t{k} * keys_] = double(v[k]) * step;
+      }
+    }
+    return;
+  }
+  // Every value below n cells is written (the padding too), the rest zeroed.
+  entry.resize(std::size_t{stride} * keys_);
+  double* out = entry.data();
+  for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
+    const double step = s.step(level);
+    for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
+      const std::uint16_t* v = s.raw(c);
+      double* e = out + std::size_t{c} * stride;
+      for (std::uint32_t k = 0; k < nc; ++k) e[k] = double(v[k]) * step;
+      if (nc < stride) e[nc] = 0.0;
+    }
+  }
+  std::fill(out + std::size_t{n} * stride, out + std::size_t{keys_} * stride, 0.0);
+}
+
+// drift_bound on the decoded entry (R the query): per level and term the
+// smaller of the two windowed sums, each window and sum added in
+// add_windowed's order (a window's first term added to +0 is that term).
+double QueryBound::windowed_bound(const double* ea, std::size_t by_key, std::size_t by_comp) const {
+  const std::uint32_t wide_from = options_.drift_wide_from;
+  const double* qa = by_component_.data();
+  const double* ql = qa + keys_;
+  const double* el = ea + by_comp;
+  const double w = options_.w;
+  double windowed = 0;
+  for (std::uint32_t level = 0, first = 0; first < keys_; first += 1u << level, ++level) {
+    const std::uint32_t count = 1u << level, band = band_of(level, wide_from);
+    double ra = 0, sa = 0, rl = 0, sl = 0;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t key = first + i;
+      double wa, wl;
+      if (band == 1) {
+        wa = i > 0 ? ea[(key - 1) * by_key] + ea[key * by_key] : ea[key * by_key];
+        wl = i > 0 ? el[(key - 1) * by_key] + el[key * by_key] : el[key * by_key];
+        if (i + 1 < count) {
+          wa += ea[(key + 1) * by_key];
+          wl += el[(key + 1) * by_key];
+        }
+      } else {
+        wa = wl = 0;
+        for (std::uint32_t k = key - std::min(band, i); k <= std::min(first + count - 1, key + band); ++k) {
+          wa += ea[k * by_key];
+          wl += el[k * by_key];
+        }
+      }
+      ra += std::min(qa[key], wa);
+      rl += std::min(ql[key], wl);
+      sa += std::min(ea[key * by_key], window_a_[key]);
+      sl += std::min(el[key * by_key], window_l_[key]);
+    }
+    windowed += w * std::min(ra, sa) + (1 - w) * std::min(rl, sl);
+  }
+  return windowed;
 }
 
 // capped_transports with the stride known at compile time for the usual

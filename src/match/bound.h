@@ -168,6 +168,9 @@ public:
 
 private:
   double drift(const CompactRangeSums& s) const;
+  void decode_entry(const CompactRangeSums& s, bool key_major, std::uint32_t nc, std::uint32_t stride,
+                    std::vector<double>& entry) const;
+  double windowed_bound(const double* entry, std::size_t by_key, std::size_t by_comp) const;
   // The reach-capped transports of all components on the entry's key-major values.
   void transports_together(const double* entry, std::uint32_t stride, std::uint32_t nc, const CompactRangeSums& s,
                            double* sums) const;
