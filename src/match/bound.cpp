@@ -496,13 +496,14 @@ CompactRangeSums::CompactRangeSums(const RangeSums& sums) {
     for (double b : cell.bins) m = std::max(m, b);
     dense = dense && cell_key(cell.level, cell.range) == c;
   }
-  for (double m : largest) steps_.push_back(step_for(m));
+  std::vector<float> steps;
+  for (double m : largest) steps.push_back(step_for(m));
   if (!dense)
     for (const RangeSum& cell : sums) keys_.push_back(static_cast<std::uint16_t>(cell_key(cell.level, cell.range)));
   cells_ = static_cast<std::uint32_t>(sums.size());
-  values_.reserve(sums.size() * (bin_count_ + 2) + (sums.size() + 1) / 2);
+  values_.reserve(sums.size() * (bin_count_ + 2) + (sums.size() + 1) / 2 + 2 * steps.size());
   for (const RangeSum& cell : sums) {
-    const float step = steps_[cell.level];
+    const float step = steps[cell.level];
     values_.push_back(steps_of(cell.a, step));
     values_.push_back(steps_of(cell.l, step));
     for (double b : cell.bins) values_.push_back(steps_of(b, step));
@@ -512,6 +513,15 @@ CompactRangeSums::CompactRangeSums(const RangeSums& sums) {
   auto* counts = reinterpret_cast<std::uint8_t*>(values_.data() + sums.size() * (bin_count_ + 2));
   for (std::size_t c = 0; c < sums.size(); ++c)
     counts[c] = static_cast<std::uint8_t>(std::min<std::uint32_t>(sums[c].up_edges, unknown_count));
+  append_steps(steps);
+}
+
+void CompactRangeSums::append_steps(const std::vector<float>& steps) {
+  levels_ = static_cast<std::uint8_t>(steps.size());
+  if (steps.empty()) return;
+  const std::size_t at = values_.size();
+  values_.resize(at + 2 * steps.size());
+  std::memcpy(values_.data() + at, steps.data(), steps.size() * sizeof(float));
 }
 
 std::vector<std::byte> CompactRangeSums::bytes() const {
@@ -521,8 +531,8 @@ std::vector<std::byte> CompactRangeSums::bytes() const {
   };
   put(k_compact_version, 1);
   put(bin_count_, 1);
-  put(steps_.size(), 1);
-  for (float step : steps_) put(std::bit_cast<std::uint32_t>(step), 4);
+  put(levels_, 1);
+  for (std::uint32_t level = 0; level < levels_; ++level) put(std::bit_cast<std::uint32_t>(float_step(level)), 4);
   put(cell_count(), 4);
   put(keys_.empty() ? 0 : 1, 1);
   for (std::uint16_t k : keys_) put(k, 2);
@@ -553,10 +563,11 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
   if (out.bin_count_ > max_area_bins) fail(fmt::format("{} area bins", out.bin_count_));
   const std::uint64_t levels = get(1);
   if (levels > max_rnum) fail(fmt::format("{} levels", levels));
+  std::vector<float> steps;
   for (std::uint64_t l = 0; l < levels; ++l) {
     const float step = std::bit_cast<float>(static_cast<std::uint32_t>(get(4)));
     if (!std::isfinite(step) || step < 0) fail("bad step");
-    out.steps_.push_back(step);
+    steps.push_back(step);
   }
   const std::uint64_t cells = get(4), width = out.bin_count_ + 2;
   const bool keyed = get(1) != 0;
@@ -565,12 +576,14 @@ CompactRangeSums CompactRangeSums::from_bytes(std::span<const std::byte> bytes, 
   out.cells_ = static_cast<std::uint32_t>(cells);
   if (keyed)
     for (std::uint64_t c = 0; c < cells; ++c) out.keys_.push_back(static_cast<std::uint16_t>(get(2)));
+  out.values_.reserve(cells * width + (out.counted_ ? (cells + 1) / 2 : 0) + 2 * levels);
   out.values_.resize(cells * width + (out.counted_ ? (cells + 1) / 2 : 0));
   for (std::size_t k = 0; k < cells * width; ++k) out.values_[k] = static_cast<std::uint16_t>(get(2));
   if (out.counted_) {
     auto* counts = reinterpret_cast<std::uint8_t*>(out.values_.data() + cells * width);
     for (std::size_t c = 0; c < cells; ++c) counts[c] = static_cast<std::uint8_t>(get(1));
   }
+  out.append_steps(steps);
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint32_t level = static_cast<std::uint32_t>(std::bit_width(out.key(c) + 1u)) - 1;
     if (level >= levels || (c > 0 && out.key(c) <= out.key(c - 1)))

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -54,8 +55,7 @@ public:
   std::uint32_t bin_count() const { return bin_count_; }
   /// Heap bytes held.
   std::size_t memory() const {
-    return values_.capacity() * sizeof(std::uint16_t) + keys_.capacity() * sizeof(std::uint16_t) +
-           steps_.capacity() * sizeof(float);
+    return values_.capacity() * sizeof(std::uint16_t) + keys_.capacity() * sizeof(std::uint16_t);
   }
 
   /// Serialised form (for a database index): version, bin count, steps, keys, values, edge counts.
@@ -74,7 +74,7 @@ public:
   bool dense() const { return keys_.empty(); }
   /// The raw values of cell c (a, l, bins, in steps) and the step of a level.
   const std::uint16_t* raw(std::size_t c) const { return values_.data() + c * (bin_count_ + 2); }
-  double step(std::uint32_t level) const { return level < steps_.size() ? double(steps_[level]) : 0.0; }
+  double step(std::uint32_t level) const { return level < levels_ ? double(float_step(level)) : 0.0; }
   /// R-edges from cell c's nodes to range + 1 (RangeSum::up_edges), or
   /// unknown_count; all unknown when read from version 1 bytes.
   std::uint8_t edge_count(std::size_t c) const { return counted_ ? counts()[c] : unknown_count; }
@@ -85,18 +85,30 @@ public:
 private:
   double value(std::size_t c, std::size_t k) const {
     const std::uint32_t level = static_cast<std::uint32_t>(std::bit_width(key(c) + 1u)) - 1;
-    return double(values_[c * (bin_count_ + 2) + k]) * double(steps_[level]);
+    return double(values_[c * (bin_count_ + 2) + k]) * double(float_step(level));
   }
+  // The steps, one float per level, held after the edge counts (or the values).
+  std::size_t steps_at() const {
+    return std::size_t{cells_} * (bin_count_ + 2) + (counted_ ? (std::size_t{cells_} + 1) / 2 : 0);
+  }
+  float float_step(std::uint32_t level) const {
+    float step;
+    std::memcpy(&step, values_.data() + steps_at() + 2 * std::size_t{level}, sizeof step);
+    return step;
+  }
+  void append_steps(const std::vector<float>& steps);
   // The edge counts, one byte per cell, held after the cells' values (one heap block).
   const std::uint8_t* counts() const {
     return reinterpret_cast<const std::uint8_t*>(values_.data() + std::size_t{cells_} * (bin_count_ + 2));
   }
   std::uint32_t cells_ = 0;
   std::uint16_t bin_count_ = 0;
-  bool counted_ = false;               // edge counts held (else all unknown)
-  std::vector<float> steps_;           // per level
-  std::vector<std::uint16_t> keys_;    // empty when the keys are 0, 1, 2, ...
-  std::vector<std::uint16_t> values_;  // per cell: a, l, bins; then the edge counts, 2 per value
+  bool counted_ = false;             // edge counts held (else all unknown)
+  std::uint8_t levels_ = 0;          // steps held
+  std::vector<std::uint16_t> keys_;  // empty when the keys are 0, 1, 2, ...
+  // One heap block: per cell a, l, bins; the edge counts, 2 per value (when
+  // counted); the steps, a float in 2 values per level.
+  std::vector<std::uint16_t> values_;
 };
 
 /// Upper bound on SIM(R, S) (section 5). Matched R-nodes share level and
