@@ -57,16 +57,21 @@ struct MatchScratch::Impl {
     std::vector<std::uint32_t> stamp;
     std::uint32_t stamp_now = 0;
 
+    // Only what a run reads before writing it is cleared: state and
+    // ml_count. pair_of is read only for matched nodes, anchor only for
+    // nodes in NLIST, an MLIST's head, tail and hash only once its count is
+    // non-zero, all written before; stamps keep counting across runs (any
+    // older stamp is below the next one; the wrap clears them), so a
+    // comparison that stops early does not pay for clearing them.
     void reset(std::uint32_t n) {
       state.assign(n, k_outside);
-      pair_of.assign(n, k_none);
-      anchor.assign(n, k_none);
-      ml_head.assign(n, k_none);
-      ml_tail.assign(n, k_none);
       ml_count.assign(n, 0);
-      ml_hash.assign(n, 0);
-      stamp.assign(n, 0);
-      stamp_now = 0;
+      pair_of.resize(n);
+      anchor.resize(n);
+      ml_head.resize(n);
+      ml_tail.resize(n);
+      ml_hash.resize(n);
+      stamp.resize(n, 0);
     }
     std::uint32_t next_stamp() {
       if (++stamp_now == 0) {  // wrapped: start over
@@ -208,7 +213,10 @@ private:
   bool mlist_equal(std::uint32_t s, std::uint32_t m, std::uint32_t o, std::uint32_t n) const {
     const auto& x = scratch_.side[s];
     const auto& y = scratch_.side[o];
-    if (x.ml_count[m] != y.ml_count[n] || x.ml_hash[m] != y.ml_hash[n]) return false;
+    const std::uint32_t count = x.ml_count[m];
+    if (count != y.ml_count[n]) return false;
+    if (count == 0) return true;  // two empty MLISTs (head and hash unset)
+    if (x.ml_hash[m] != y.ml_hash[n]) return false;
     for (std::uint32_t p = x.ml_head[m], q = y.ml_head[n]; p != k_none;
          p = scratch_.pool_next[p], q = scratch_.pool_next[q])
       if (scratch_.pool_label[p] != scratch_.pool_label[q]) return false;
@@ -222,8 +230,12 @@ private:
     const auto slot = static_cast<std::uint32_t>(scratch_.pool_label.size());
     scratch_.pool_label.push_back(label);
     scratch_.pool_next.push_back(k_none);
-    if (sd.ml_tail[i] == k_none) sd.ml_head[i] = slot;
-    else scratch_.pool_next[sd.ml_tail[i]] = slot;
+    if (sd.ml_count[i] == 0) {  // head, tail and hash are set here first
+      sd.ml_head[i] = slot;
+      sd.ml_hash[i] = 0;
+    } else {
+      scratch_.pool_next[sd.ml_tail[i]] = slot;
+    }
     sd.ml_tail[i] = slot;
     ++sd.ml_count[i];
     sd.ml_hash[i] = (sd.ml_hash[i] ^ (label + 1ull)) * 0x100000001b3ull;

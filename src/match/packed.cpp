@@ -199,8 +199,10 @@ void write_cross_edges(Writer& w, const Mrg& mrg) {
   }
 }
 
-void read_cross_edges(Reader& r, const Mrg& out, std::vector<REdge>& edges) {
-  const auto n = static_cast<std::uint32_t>(out.nodes.size());
+// level(i) and parent(i) of the nodes read so far (the finer end's parent
+// places the coarser end).
+template <class Level, class Parent>
+void read_cross_edges(Reader& r, std::uint32_t n, const Level& level, const Parent& parent, std::vector<REdge>& edges) {
   const std::uint64_t count = r.varint();
   if (count > r.left() / 2) r.fail(fmt::format("{} cross-level R-edges in {} bytes", count, r.left()));
   edges.resize(count);
@@ -208,12 +210,44 @@ void read_cross_edges(Reader& r, const Mrg& out, std::vector<REdge>& edges) {
   for (REdge& e : edges) {
     const auto [step, code] = r.step_and_code();
     finer += step;
-    if (finer >= n || out.nodes[finer].level == 0) r.fail("a cross-level R-edge has an invalid finer end");
+    if (finer >= n || level(finer) == 0) r.fail("a cross-level R-edge has an invalid finer end");
     const std::int64_t delta = unzigzag(code >> 1);
-    const std::int64_t coarser = std::int64_t{out.nodes[finer].parent.value} + delta;
+    const std::int64_t coarser = std::int64_t{parent(finer)} + delta;
     if (coarser < 0 || coarser >= n) r.fail("a cross-level R-edge has an invalid coarser end");
     const NodeId f(static_cast<std::uint32_t>(finer)), c(static_cast<std::uint32_t>(coarser));
     e = (code & 1) ? REdge{f, c} : REdge{c, f};
+  }
+}
+
+// The header: version, rnum, bin count, flags, fingerprint (from version 2).
+struct Header {
+  std::uint32_t rnum = 0, bins = 0;
+  bool derived = false, fingerprinted = false;
+  std::uint64_t fingerprint = 0;
+};
+
+Header read_header(Reader& r) {
+  Header h;
+  const std::uint8_t version = r.u8();
+  if (version < 1 || version > k_version) r.fail("unknown version");
+  h.rnum = r.u8();
+  h.bins = r.u8();
+  h.derived = (r.u8() & k_derived) != 0;
+  if (h.rnum < 1 || h.rnum > max_rnum || h.bins > max_area_bins) r.fail("bad header");
+  h.fingerprinted = version >= k_first_fingerprinted;
+  if (h.fingerprinted) h.fingerprint = r.u64();
+  return h;
+}
+
+// Level offsets from the level sizes: `offsets` gets rnum + 1 values.
+void read_level_offsets(Reader& r, std::uint32_t rnum, std::vector<std::uint32_t>& offsets) {
+  offsets.assign(1, 0);
+  for (std::uint32_t l = 0; l < rnum; ++l) {
+    // Every node takes at least one byte (its range): larger counts are damage.
+    const std::uint64_t count = r.varint();
+    if (count > r.left()) r.fail(fmt::format("{} R-nodes at level {} in {} bytes", count, l, r.left()));
+    offsets.push_back(offsets.back() + static_cast<std::uint32_t>(count));
+    if (offsets.back() < count) r.fail("too many R-nodes");
   }
 }
 
@@ -270,24 +304,14 @@ void PackedMrg::unpack(Mrg& out, const std::string& what) const {
 
 bool PackedMrg::unpack_with_fingerprint(Mrg& out, const std::string& what, std::uint64_t* fingerprint) const {
   Reader r(bytes_, what);
-  const std::uint8_t version = r.u8();
-  if (version < 1 || version > k_version) r.fail("unknown version");
-  const std::uint32_t rnum = r.u8(), nb = r.u8();
-  const bool derived = (r.u8() & k_derived) != 0;
-  if (rnum < 1 || rnum > max_rnum || nb > max_area_bins) r.fail("bad header");
-  const bool fingerprinted = version >= k_first_fingerprinted;
-  if (fingerprinted) *fingerprint = r.u64();
+  const Header h = read_header(r);
+  const std::uint32_t rnum = h.rnum, nb = h.bins;
+  const bool derived = h.derived;
+  if (h.fingerprinted) *fingerprint = h.fingerprint;
   out.params = MrgParams{};
   out.params.rnum = rnum;
   out.params.area_bins = nb;
-  out.level_offsets.assign(1, 0);
-  for (std::uint32_t l = 0; l < rnum; ++l) {
-    // Every node takes at least one byte (its range): larger counts are damage.
-    const std::uint64_t count = r.varint();
-    if (count > r.left()) r.fail(fmt::format("{} R-nodes at level {} in {} bytes", count, l, r.left()));
-    out.level_offsets.push_back(out.level_offsets.back() + static_cast<std::uint32_t>(count));
-    if (out.level_offsets.back() < count) r.fail("too many R-nodes");
-  }
+  read_level_offsets(r, rnum, out.level_offsets);
   const std::uint32_t n = out.level_offsets.back();
   out.nodes.assign(n, RNode{});
   for (std::uint32_t l = 0; l < rnum; ++l)
@@ -300,7 +324,9 @@ bool PackedMrg::unpack_with_fingerprint(Mrg& out, const std::string& what, std::
       out.nodes[i].parent =
           NodeId(out.level_offsets[l - 1] + r.u32_below(out.level_offsets[l] - out.level_offsets[l - 1], "parent"));
   read_edges(r, n, out.edges);
-  read_cross_edges(r, out, out.cross_edges);
+  read_cross_edges(
+      r, n, [&](std::uint64_t i) { return out.nodes[i].level; },
+      [&](std::uint64_t i) { return out.nodes[i].parent.value; }, out.cross_edges);
   const std::uint32_t first = derived ? out.level_offsets[rnum - 1] : 0;
   if (r.left() != std::size_t{n - first} * 8 * (2 + nb)) r.fail("the attributes do not match the R-node count");
   out.area_bins.assign(std::size_t{n} * nb, 0.0);
@@ -322,7 +348,7 @@ bool PackedMrg::unpack_with_fingerprint(Mrg& out, const std::string& what, std::
   out.vertex_mu_n.clear();
   out.part_offsets.clear();
   out.part_triangles.clear();
-  return fingerprinted;
+  return h.fingerprinted;
 }
 
 PreparedMrg PackedMrg::prepare(const std::string& what) const {
@@ -331,11 +357,80 @@ PreparedMrg PackedMrg::prepare(const std::string& what) const {
   return out;
 }
 
-void PackedMrg::prepare(PreparedMrg& out, const std::string& what) const {
-  thread_local Mrg buffer;
-  std::uint64_t fingerprint = 0;
-  if (unpack_with_fingerprint(buffer, what, &fingerprint)) out.assign(buffer, what, fingerprint);
-  else out.assign(buffer, what);
+// Straight from the bytes into the view, without the Mrg in between: the
+// same values in the same order as unpack() then PreparedMrg::assign (the
+// coarser attributes summed as unpack() sums them), with the checks of both.
+struct PackedPrepare {
+  static void run(std::span<const std::byte> bytes, PreparedMrg& out, const std::string& what);
+  static void read_nodes(Reader& r, PreparedMrg& out);
+  static void read_attributes(Reader& r, const Header& h, PreparedMrg& out);
+};
+
+void PackedPrepare::run(std::span<const std::byte> bytes, PreparedMrg& out, const std::string& what) {
+  thread_local std::vector<REdge> edges, cross_edges;
+  Reader r(bytes, what);
+  const Header h = read_header(r);
+  out.rnum_ = h.rnum;
+  read_level_offsets(r, h.rnum, out.level_offsets_);
+  const std::uint32_t n = out.level_offsets_.back();
+  if (n >= PreparedMrg::none) r.fail("too many R-nodes");
+  read_nodes(r, out);
+  read_edges(r, n, edges);
+  read_cross_edges(
+      r, n, [&](std::uint64_t i) { return out.level_[i]; }, [&](std::uint64_t i) { return out.parent_[i]; },
+      cross_edges);
+  read_attributes(r, h, out);
+  out.finish(edges, cross_edges, what);
+  if (h.fingerprinted) out.fingerprint_ = h.fingerprint;
+  else out.compute_fingerprint();
 }
+
+// Levels, ranges and parents into `out` (its level offsets set); a parent
+// must nest (its range half the node's), as PreparedMrg checks.
+void PackedPrepare::read_nodes(Reader& r, PreparedMrg& out) {
+  const std::vector<std::uint32_t>& off = out.level_offsets_;
+  const std::uint32_t n = off.back();
+  out.level_.resize(n);
+  out.range_.resize(n);
+  out.parent_.resize(n);
+  for (std::uint32_t l = 0; l < out.rnum_; ++l)
+    for (std::uint32_t i = off[l]; i < off[l + 1]; ++i) {
+      out.level_[i] = l;
+      out.range_[i] = r.u32_below(std::uint64_t{1} << l, "range");
+    }
+  for (std::uint32_t i = off[0]; i < off[1]; ++i) out.parent_[i] = PreparedMrg::none;
+  for (std::uint32_t l = 1; l < out.rnum_; ++l)
+    for (std::uint32_t i = off[l]; i < off[l + 1]; ++i) {
+      const std::uint32_t p = off[l - 1] + r.u32_below(off[l] - off[l - 1], "parent");
+      if (out.range_[p] != out.range_[i] / 2) r.fail(fmt::format("R-node {} and its parent {} do not nest", i, p));
+      out.parent_[i] = p;
+    }
+}
+
+// a, l and the bins of the stored nodes; with k_derived the coarser ones
+// summed from their children's, finest to coarsest, in id order (as unpack()).
+void PackedPrepare::read_attributes(Reader& r, const Header& h, PreparedMrg& out) {
+  const std::vector<std::uint32_t>& off = out.level_offsets_;
+  const std::uint32_t n = off.back(), nb = h.bins;
+  const std::uint32_t first = h.derived ? off[h.rnum - 1] : 0;
+  if (r.left() != std::size_t{n - first} * 8 * (2 + nb)) r.fail("the attributes do not match the R-node count");
+  out.attr_.assign(n, Attribute{});
+  out.bin_count_ = nb;
+  out.bins_.assign(std::size_t{n} * nb, 0.0);
+  for (std::uint32_t i = first; i < n; ++i) {
+    out.attr_[i].a = r.f64();
+    out.attr_[i].l = r.f64();
+    for (std::size_t b = 0; b < nb; ++b) out.bins_[i * nb + b] = r.f64();
+  }
+  if (!h.derived) return;
+  for (std::uint32_t level = h.rnum - 1; level > 0; --level)
+    for (std::uint32_t i = off[level]; i < off[level + 1]; ++i) {
+      const std::size_t p = out.parent_[i];
+      out.attr_[p] += out.attr_[i];
+      for (std::size_t b = 0; b < nb; ++b) out.bins_[p * nb + b] += out.bins_[i * nb + b];
+    }
+}
+
+void PackedMrg::prepare(PreparedMrg& out, const std::string& what) const { PackedPrepare::run(bytes_, out, what); }
 
 }  // namespace topomatch

@@ -96,8 +96,51 @@ void PreparedMrg::assign(const Mrg& mrg, const std::string& what, std::uint64_t 
 void PreparedMrg::read(const Mrg& mrg, const std::string& what) {
   read_levels(mrg, what);
   read_nodes(mrg, what);
+  finish(mrg.edges, mrg.cross_edges, what);
+}
+
+void PreparedMrg::finish(std::span<const REdge> edges, std::span<const REdge> cross_edges, const std::string& what) {
+  check_attributes(what);
+  sum_cells();
   derive_children();
-  read_edges(mrg, what);
+  read_edges(edges, cross_edges, what);
+}
+
+void PreparedMrg::check_attributes(const std::string& what) const {
+  for (double b : bins_)
+    if (!(b >= 0) || !std::isfinite(b)) fail(what, "an area bin is negative or not finite");
+  for (std::uint32_t i = 0; i < attr_.size(); ++i) {
+    const Attribute& x = attr_[i];
+    if (!std::isfinite(x.a) || !std::isfinite(x.l) || x.a < 0 || x.l < 0)
+      fail(what, fmt::format("R-node {} has attribute ({}, {}), expected finite and >= 0", i, x.a, x.l));
+  }
+}
+
+// The cells that hold nodes in increasing key, then their counts and sums in
+// node order (a dense slot per key, in this thread's buffer, while summing).
+void PreparedMrg::sum_cells() {
+  thread_local std::vector<std::uint32_t> slot;
+  const auto n = static_cast<std::uint32_t>(level_.size());
+  const std::uint32_t cells = (1u << rnum_) - 1, stride = 2 + bin_count_;
+  slot.assign(cells, none);
+  for (std::uint32_t i = 0; i < n; ++i) slot[(1u << level_[i]) - 1 + range_[i]] = 0;
+  cell_key_.clear();
+  for (std::uint32_t key = 0; key < cells; ++key)
+    if (slot[key] != none) {
+      slot[key] = static_cast<std::uint32_t>(cell_key_.size());
+      cell_key_.push_back(key);
+    }
+  cell_count_.assign(cell_key_.size(), 0);
+  cell_sum_.assign(cell_key_.size() * stride, 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t k = slot[(1u << level_[i]) - 1 + range_[i]];
+    double* sum = cell_sum_.data() + std::size_t{k} * stride;
+    sum[0] += attr_[i].a;
+    sum[1] += attr_[i].l;
+    const double* b = bins_.data() + std::size_t{i} * bin_count_;
+    for (std::uint32_t c = 0; c < bin_count_; ++c) sum[2 + c] += b[c];
+    ++cell_count_[k];
+  }
 }
 
 void PreparedMrg::read_levels(const Mrg& mrg, const std::string& what) {
@@ -125,16 +168,11 @@ void PreparedMrg::read_nodes(const Mrg& mrg, const std::string& what) {
   if (mrg.area_bins.size() != std::size_t{n} * mrg.params.area_bins) fail(what, "area bins do not match the nodes");
   bin_count_ = mrg.params.area_bins;
   bins_ = mrg.area_bins;
-  for (double b : bins_)
-    if (!(b >= 0) || !std::isfinite(b)) fail(what, "an area bin is negative or not finite");
   for (std::uint32_t l = 0; l < rnum_; ++l) {
     for (std::uint32_t i = level_offsets_[l]; i < level_offsets_[l + 1]; ++i) {
       const RNode& node = mrg.nodes[i];
       if (node.level != l) fail(what, fmt::format("R-node {} has level {}, expected {}", i, node.level, l));
       if (node.range >= (1u << l)) fail(what, fmt::format("R-node {} has range {} at level {}", i, node.range, l));
-      if (!std::isfinite(node.attr.a) || !std::isfinite(node.attr.l) || node.attr.a < 0 || node.attr.l < 0)
-        fail(what,
-             fmt::format("R-node {} has attribute ({}, {}), expected finite and >= 0", i, node.attr.a, node.attr.l));
       level_[i] = l;
       range_[i] = node.range;
       attr_[i] = node.attr;
@@ -167,21 +205,22 @@ void PreparedMrg::derive_children() {
   child_off_[0] = 0;
 }
 
-void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
+void PreparedMrg::read_edges(std::span<const REdge> edges, std::span<const REdge> cross_edges,
+                             const std::string& what) {
   const auto n = static_cast<std::uint32_t>(level_.size());
   auto check_ids = [&](const REdge& e, const char* kind, std::size_t k) {
     if (!e.lower.valid() || !e.upper.valid() || e.lower.value >= n || e.upper.value >= n)
       fail(what, fmt::format("{} R-edge {} has an invalid end", kind, k));
   };
-  for (std::size_t k = 0; k < mrg.edges.size(); ++k) {
-    const REdge& e = mrg.edges[k];
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const REdge& e = edges[k];
     check_ids(e, "same-level", k);
     const std::uint32_t lo = e.lower.value, hi = e.upper.value;
     if (level_[lo] != level_[hi] || range_[lo] + 1 != range_[hi])
       fail(what, fmt::format("same-level R-edge {} ({}, {}) does not join adjacent ranges of one level", k, lo, hi));
   }
-  for (std::size_t k = 0; k < mrg.cross_edges.size(); ++k) {
-    const REdge& e = mrg.cross_edges[k];
+  for (std::size_t k = 0; k < cross_edges.size(); ++k) {
+    const REdge& e = cross_edges[k];
     check_ids(e, "cross-level", k);
     const std::uint32_t lo = e.lower.value, hi = e.upper.value;
     const std::uint32_t llo = level_[lo], lhi = level_[hi];
@@ -194,11 +233,11 @@ void PreparedMrg::read_edges(const Mrg& mrg, const std::string& what) {
       fail(what, fmt::format("cross-level R-edge {} ({}, {}) does not cross one range boundary", k, lo, hi));
   }
   auto all = [&](const auto& emit) {
-    for (const REdge& e : mrg.edges) {
+    for (const REdge& e : edges) {
       emit(e.lower.value, e.upper.value, static_cast<std::uint8_t>(AdjSlot::same_above));
       emit(e.upper.value, e.lower.value, static_cast<std::uint8_t>(AdjSlot::same_below));
     }
-    for (const REdge& e : mrg.cross_edges) {
+    for (const REdge& e : cross_edges) {
       const std::uint32_t lo = e.lower.value, hi = e.upper.value;
       const bool hi_coarser = level_[hi] < level_[lo];
       emit(lo, hi, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::coarser_above : AdjSlot::finer_above));

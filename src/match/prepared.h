@@ -12,6 +12,8 @@
 
 namespace topomatch {
 
+struct PackedPrepare;
+
 /// Where a neighbour lies relative to a node m of level L and range r. Each
 /// slot is one mu_n-range [s, t), the same for every node of m's level and
 /// range, so adj([s, t), m) of section 5.3 is one sum per slot.
@@ -81,6 +83,15 @@ public:
     return {adj_slot_.data() + adj_off_[i], adj_off_[i + 1] - adj_off_[i]};
   }
 
+  /// The (level, range) cells that hold nodes, in increasing key (1 << level) - 1 + range;
+  /// per such cell its node count and the sums of a, l and each area bin over
+  /// its nodes (2 + bin_count() values per cell), each added in increasing node
+  /// id from 0.0: what RunningBound::reset puts in its pools (the same sums bit
+  /// for bit as adding them there, computed once per view).
+  std::span<const std::uint32_t> cell_keys() const { return cell_key_; }
+  std::span<const std::uint32_t> cell_counts() const { return cell_count_; }
+  std::span<const double> cell_sums() const { return cell_sum_; }
+
   /// Total order on MRG content (rnum, nodes, R-edges): -1, 0 or 1. Two MRGs
   /// compare 0 only if the matcher sees them as identical. A 64-bit
   /// fingerprint decides first; equal fingerprints fall back to the content
@@ -89,16 +100,24 @@ public:
   std::uint64_t fingerprint() const { return fingerprint_; }
 
 private:
-  // read_levels, read_nodes, derive_children and read_edges: every step of
-  // assign but the fingerprint.
+  friend struct PackedPrepare;  // PackedMrg::prepare (packed.cpp): fills the view from the bytes, then finish()
+
+  // read_levels, read_nodes, then finish: every step of assign but the fingerprint.
   void read(const Mrg& mrg, const std::string& what);
   // The constructor's steps, in order; each throws InputError naming `what`.
   void read_levels(const Mrg& mrg, const std::string& what);  // rnum and level offsets
   void read_nodes(const Mrg& mrg, const std::string& what);   // level, range, attribute, bins, parent
-  void derive_children();                                     // CSR children from the parents
-  void read_edges(const Mrg& mrg, const std::string& what);   // adj CSR with slots, then up and down
-  void split_same_level();                                    // up and down CSRs from adj's slots
-  void compute_fingerprint();                                 // fingerprint_ of content()
+  // With rnum, level offsets, levels, ranges, parents, attributes and bins
+  // set (and checked but for the attributes): check_attributes, sum_cells,
+  // derive_children and read_edges.
+  void finish(std::span<const REdge> edges, std::span<const REdge> cross_edges, const std::string& what);
+  void check_attributes(const std::string& what) const;  // a, l and bins finite and >= 0
+  void sum_cells();                                      // cell keys, counts and sums
+  void derive_children();                                // CSR children from the parents
+  // adj CSR with slots, then up and down; checks every R-edge.
+  void read_edges(std::span<const REdge> edges, std::span<const REdge> cross_edges, const std::string& what);
+  void split_same_level();     // up and down CSRs from adj's slots
+  void compute_fingerprint();  // fingerprint_ of content()
   // The content key: everything the matcher reads, in a canonical order.
   std::vector<std::uint64_t> content() const;
   // Calls put(v) for each value of the content key, in order.
@@ -120,6 +139,8 @@ private:
   std::vector<std::uint32_t> up_off_, up_, down_off_, down_;
   std::vector<std::uint32_t> adj_off_, adj_;
   std::vector<std::uint8_t> adj_slot_;
+  std::vector<std::uint32_t> cell_key_, cell_count_;
+  std::vector<double> cell_sum_;
   std::uint64_t fingerprint_ = 0;
 };
 

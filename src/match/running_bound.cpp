@@ -8,6 +8,7 @@ namespace topomatch {
 namespace {
 
 constexpr std::uint32_t k_out = PreparedMrg::none;
+constexpr std::uint32_t k_pool = PreparedMrg::none - 1;  // in the pool of its cell
 
 std::uint32_t cell_key(std::uint32_t level, std::uint32_t range) { return (1u << level) - 1 + range; }
 
@@ -34,19 +35,19 @@ void RunningBound::reset(const PreparedMrg& g0, const PreparedMrg& g1, const Mat
   }
   level_value_.assign(levels_, 0.0);
   dirty_.assign(levels_, 1);
-  // Every node into its pool, then the pools' contributions (as move() would
-  // keep them, summed once).
+  // Every node into its pool: the pools' sums are the views' cell sums (the
+  // same additions in the same order as adding the nodes here), and where_
+  // says "in its pool" (k_pool) until a node leaves it.
   for (std::uint32_t t = 0; t < 2; ++t) {
     const PreparedMrg& g = *mrg_[t];
-    where_[t].resize(g.node_count());
-    for (std::uint32_t i = 0; i < g.node_count(); ++i) {
-      const std::uint32_t cell = cell_key(g.level(i), g.range(i));
-      where_[t][i] = cell;
-      double* mine = amount_[t].data() + std::size_t{cell} * nc_;
-      mine[0] += g.attr(i).a;
-      mine[1] += g.attr(i).l;
-      for (std::uint32_t b = 0; b < bins_; ++b) mine[2 + b] += g.bins(i)[b];
-      ++count_[t][cell];
+    where_[t].assign(g.node_count(), k_pool);
+    const auto keys = g.cell_keys();
+    const auto counts = g.cell_counts();
+    const double* sums = g.cell_sums().data();
+    const std::size_t stride = 2 + std::size_t{g.bin_count()};
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      std::copy_n(sums + k * stride, nc_, amount_[t].data() + std::size_t{keys[k]} * nc_);
+      count_[t][keys[k]] = counts[k];
     }
   }
   open_ = 0;
@@ -62,6 +63,12 @@ void RunningBound::reset(const PreparedMrg& g0, const PreparedMrg& g1, const Mat
       for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += mine[c];
     }
   }
+}
+
+// Node i's bucket: where_, or its cell's pool for k_pool.
+std::uint32_t RunningBound::bucket_of(std::uint32_t t, std::uint32_t i) const {
+  const std::uint32_t w = where_[t][i];
+  return w == k_pool ? cell_key(mrg_[t]->level(i), mrg_[t]->range(i)) : w;
 }
 
 const double* RunningBound::amounts_of(std::uint32_t t, std::uint32_t i) {
@@ -130,7 +137,7 @@ void RunningBound::enter(std::uint32_t t, std::uint32_t i, std::uint32_t anchor)
   const PreparedMrg& g = *mrg_[t];
   const std::uint32_t bucket = anchor == PreparedMrg::none ? cells_ : cells_ + 1 + 2 * anchor + (g.range(i) & 1u);
   ensure_bucket(bucket, g.level(i));
-  move(t, where_[t][i], i, -1);
+  move(t, bucket_of(t, i), i, -1);
   where_[t][i] = bucket;
   move(t, bucket, i, 1);
 }
@@ -141,7 +148,7 @@ void RunningBound::matched(std::uint32_t t, std::uint32_t i) {
     double* own_total = total_[t].data() + std::size_t{mrg_[t]->level(i)} * nc_;
     for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += x[c];
   }
-  move(t, where_[t][i], i, -1);
+  move(t, bucket_of(t, i), i, -1);
   where_[t][i] = k_out;
 }
 
@@ -152,7 +159,7 @@ void RunningBound::removed(std::uint32_t t, std::uint32_t i) {
     const std::uint32_t x = walk_.back();
     walk_.pop_back();
     if (where_[t][x] != k_out) {
-      move(t, where_[t][x], x, -1);
+      move(t, bucket_of(t, x), x, -1);
       where_[t][x] = k_out;
     }
     for (std::uint32_t c : g.children(x)) walk_.push_back(c);
