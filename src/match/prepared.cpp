@@ -16,58 +16,6 @@ namespace {
   throw InputError(fmt::format("{}: {}", what, reason));
 }
 
-// Sorts [first, last): an insertion sort for the few entries of one node,
-// for which std::sort's call costs more than the sort; std::sort beyond 16.
-void sort_few(std::uint64_t* first, std::uint64_t* last) {
-  if (last - first > 16) {
-    std::sort(first, last);
-    return;
-  }
-  if (last - first < 2) return;  // also an empty row of a null buffer: first + 1 would be UB
-  for (std::uint64_t* k = first + 1; k < last; ++k) {
-    const std::uint64_t v = *k;
-    std::uint64_t* j = k;
-    for (; j > first && j[-1] > v; --j) *j = j[-1];
-    *j = v;
-  }
-}
-
-// A CSR (off: n + 1, data, slots) of the directed entries that
-// for_each(emit) emits as emit(from, to, slot): each node's neighbours in
-// increasing id, without repeats. Counting by `from`, then a sort of each
-// node's few entries; buffers are the caller's thread's.
-template <class ForEach>
-void build_csr(std::uint32_t n, const ForEach& for_each, std::vector<std::uint32_t>& off,
-               std::vector<std::uint32_t>& data, std::vector<std::uint8_t>* slots) {
-  thread_local std::vector<std::uint64_t> keys;  // (to << 8) | slot, by from
-  thread_local std::vector<std::uint32_t> cursor;
-  off.assign(n + 1, 0);
-  for_each([&](std::uint32_t from, std::uint32_t, std::uint8_t) { ++off[from + 1]; });
-  for (std::uint32_t i = 0; i < n; ++i) off[i + 1] += off[i];
-  keys.resize(off[n]);
-  cursor.assign(off.begin(), off.end() - 1);
-  for_each([&](std::uint32_t from, std::uint32_t to, std::uint8_t slot) {
-    keys[cursor[from]++] = (std::uint64_t{to} << 8) | slot;
-  });
-  data.resize(off[n]);
-  if (slots) slots->resize(off[n]);
-  std::uint32_t kept = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t begin = off[i], end = off[i + 1];
-    sort_few(keys.data() + begin, keys.data() + end);
-    off[i] = kept;
-    for (std::uint32_t k = begin; k < end; ++k) {
-      if (k > begin && keys[k] >> 8 == keys[k - 1] >> 8) continue;
-      data[kept] = static_cast<std::uint32_t>(keys[k] >> 8);
-      if (slots) (*slots)[kept] = static_cast<std::uint8_t>(keys[k] & 0xff);
-      ++kept;
-    }
-  }
-  off[n] = kept;
-  data.resize(kept);
-  if (slots) slots->resize(kept);
-}
-
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   // splitmix64 finaliser over a running combination: cheap and well spread.
   h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
@@ -205,19 +153,33 @@ void PreparedMrg::derive_children() {
   child_off_[0] = 0;
 }
 
+// The adjacency CSR of all R-edges (each node's neighbours in increasing
+// id, without repeats, each with its AdjSlot): each node's entries counted
+// while the R-edges are checked, placed as (to << 8) | slot in any order,
+// then transposed into rows sorted by id (build_rows). Buffers are this
+// thread's.
 void PreparedMrg::read_edges(std::span<const REdge> edges, std::span<const REdge> cross_edges,
                              const std::string& what) {
+  thread_local std::vector<std::uint64_t> keys;
+  thread_local std::vector<std::uint32_t> cursor;
   const auto n = static_cast<std::uint32_t>(level_.size());
   auto check_ids = [&](const REdge& e, const char* kind, std::size_t k) {
     if (!e.lower.valid() || !e.upper.valid() || e.lower.value >= n || e.upper.value >= n)
       fail(what, fmt::format("{} R-edge {} has an invalid end", kind, k));
   };
+  adj_off_.assign(n + 1, 0);
+  up_off_.assign(n + 1, 0);
+  down_off_.assign(n + 1, 0);
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const REdge& e = edges[k];
     check_ids(e, "same-level", k);
     const std::uint32_t lo = e.lower.value, hi = e.upper.value;
     if (level_[lo] != level_[hi] || range_[lo] + 1 != range_[hi])
       fail(what, fmt::format("same-level R-edge {} ({}, {}) does not join adjacent ranges of one level", k, lo, hi));
+    ++adj_off_[lo + 1];
+    ++adj_off_[hi + 1];
+    ++up_off_[lo + 1];
+    ++down_off_[hi + 1];
   }
   for (std::size_t k = 0; k < cross_edges.size(); ++k) {
     const REdge& e = cross_edges[k];
@@ -231,44 +193,100 @@ void PreparedMrg::read_edges(std::span<const REdge> edges, std::span<const REdge
     const std::uint64_t start_hi = std::uint64_t{range_[hi]} << llo;
     if (end_lo != start_hi)
       fail(what, fmt::format("cross-level R-edge {} ({}, {}) does not cross one range boundary", k, lo, hi));
+    ++adj_off_[lo + 1];
+    ++adj_off_[hi + 1];
   }
-  auto all = [&](const auto& emit) {
-    for (const REdge& e : edges) {
-      emit(e.lower.value, e.upper.value, static_cast<std::uint8_t>(AdjSlot::same_above));
-      emit(e.upper.value, e.lower.value, static_cast<std::uint8_t>(AdjSlot::same_below));
-    }
-    for (const REdge& e : cross_edges) {
-      const std::uint32_t lo = e.lower.value, hi = e.upper.value;
-      const bool hi_coarser = level_[hi] < level_[lo];
-      emit(lo, hi, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::coarser_above : AdjSlot::finer_above));
-      emit(hi, lo, static_cast<std::uint8_t>(hi_coarser ? AdjSlot::finer_below : AdjSlot::coarser_below));
-    }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    adj_off_[i + 1] += adj_off_[i];
+    up_off_[i + 1] += up_off_[i];
+    down_off_[i + 1] += down_off_[i];
+  }
+  keys.resize(adj_off_[n]);
+  cursor.assign(adj_off_.begin(), adj_off_.end() - 1);
+  auto place = [&](std::uint32_t from, std::uint32_t to, AdjSlot slot) {
+    keys[cursor[from]++] = (std::uint64_t{to} << 8) | static_cast<std::uint8_t>(slot);
   };
-  build_csr(n, all, adj_off_, adj_, &adj_slot_);
-  split_same_level();
+  for (const REdge& e : edges) {
+    place(e.lower.value, e.upper.value, AdjSlot::same_above);
+    place(e.upper.value, e.lower.value, AdjSlot::same_below);
+  }
+  for (const REdge& e : cross_edges) {
+    const std::uint32_t lo = e.lower.value, hi = e.upper.value;
+    const bool hi_coarser = level_[hi] < level_[lo];
+    place(lo, hi, hi_coarser ? AdjSlot::coarser_above : AdjSlot::finer_above);
+    place(hi, lo, hi_coarser ? AdjSlot::finer_below : AdjSlot::coarser_below);
+  }
+  build_rows(keys);
 }
 
-// up and down are adj's entries of slot same_above and same_below: a
-// neighbour in range r + 1 (r - 1) of one level is joined only by same-level
-// R-edges, so the filter gives each node's same-level neighbours of that
-// direction in increasing id without repeats, as a CSR of those edges would.
-void PreparedMrg::split_same_level() {
-  const auto n = static_cast<std::uint32_t>(level_.size());
-  up_off_.resize(n + 1);
-  down_off_.resize(n + 1);
-  up_.clear();
-  down_.clear();
+namespace {
+
+// The AdjSlot of y as seen from x, given that of x as seen from y.
+constexpr std::uint8_t k_mirror[adj_slot_count] = {
+    static_cast<std::uint8_t>(AdjSlot::same_above),    static_cast<std::uint8_t>(AdjSlot::same_below),
+    static_cast<std::uint8_t>(AdjSlot::finer_above),   static_cast<std::uint8_t>(AdjSlot::finer_below),
+    static_cast<std::uint8_t>(AdjSlot::coarser_above), static_cast<std::uint8_t>(AdjSlot::coarser_below)};
+
+// Rows [off[i], end[i]) moved down to close the gaps left by skipped repeats.
+void close_gaps(std::vector<std::uint32_t>& off, const std::vector<std::uint32_t>& end,
+                std::vector<std::uint32_t>& data, std::vector<std::uint8_t>* slots) {
+  const auto n = static_cast<std::uint32_t>(end.size());
+  std::uint32_t kept = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    up_off_[i] = static_cast<std::uint32_t>(up_.size());
-    down_off_[i] = static_cast<std::uint32_t>(down_.size());
-    for (std::uint32_t k = adj_off_[i]; k < adj_off_[i + 1]; ++k) {
-      const auto slot = static_cast<AdjSlot>(adj_slot_[k]);
-      if (slot == AdjSlot::same_above) up_.push_back(adj_[k]);
-      else if (slot == AdjSlot::same_below) down_.push_back(adj_[k]);
+    const std::uint32_t begin = off[i];
+    off[i] = kept;
+    for (std::uint32_t k = begin; k < end[i]; ++k, ++kept) {
+      data[kept] = data[k];
+      if (slots) (*slots)[kept] = (*slots)[k];
     }
   }
-  up_off_[n] = static_cast<std::uint32_t>(up_.size());
-  down_off_[n] = static_cast<std::uint32_t>(down_.size());
+  off[n] = kept;
+  data.resize(kept);
+  if (slots) slots->resize(kept);
+}
+
+}  // namespace
+
+// The placed entries transposed: the adjacency is symmetric, so taking each
+// node y in increasing id and appending y to the row of each of its
+// neighbours x (with the mirrored slot) fills every row in increasing id,
+// without a sort; a repeated R-edge gives y twice in a row, one after the
+// other, and the second is skipped (a repeat has the same slot: two nodes
+// are joined only by same-level or only by cross-level R-edges, and only in
+// one direction). up and down in the same pass, as adj's entries of slot
+// same_above and same_below: a neighbour in range r + 1 (r - 1) of one level
+// is joined only by same-level R-edges, so they are each node's same-level
+// neighbours of that direction in increasing id without repeats, as a CSR
+// of those edges would give.
+void PreparedMrg::build_rows(const std::vector<std::uint64_t>& keys) {
+  thread_local std::vector<std::uint32_t> end, up_end, down_end;
+  const auto n = static_cast<std::uint32_t>(level_.size());
+  adj_.resize(adj_off_[n]);
+  adj_slot_.resize(adj_off_[n]);
+  up_.resize(up_off_[n]);
+  down_.resize(down_off_[n]);
+  end.assign(adj_off_.begin(), adj_off_.end() - 1);
+  up_end.assign(up_off_.begin(), up_off_.end() - 1);
+  down_end.assign(down_off_.begin(), down_off_.end() - 1);
+  bool repeats = false;
+  for (std::uint32_t y = 0; y < n; ++y)
+    for (std::uint32_t k = adj_off_[y]; k < adj_off_[y + 1]; ++k) {
+      const auto x = static_cast<std::uint32_t>(keys[k] >> 8);
+      const std::uint8_t slot = k_mirror[keys[k] & 0xff];
+      std::uint32_t& at = end[x];
+      if (at > adj_off_[x] && adj_[at - 1] == y) {
+        repeats = true;
+        continue;
+      }
+      adj_[at] = y;
+      adj_slot_[at++] = slot;
+      if (slot == static_cast<std::uint8_t>(AdjSlot::same_above)) up_[up_end[x]++] = y;
+      else if (slot == static_cast<std::uint8_t>(AdjSlot::same_below)) down_[down_end[x]++] = y;
+    }
+  if (!repeats) return;
+  close_gaps(adj_off_, end, adj_, &adj_slot_);
+  close_gaps(up_off_, up_end, up_, nullptr);
+  close_gaps(down_off_, down_end, down_, nullptr);
 }
 
 // Content key: everything the matcher reads, in a canonical order (R-edges as

@@ -116,7 +116,8 @@ private:
   void derive_children();                                // CSR children from the parents
   // adj CSR with slots, then up and down; checks every R-edge.
   void read_edges(std::span<const REdge> edges, std::span<const REdge> cross_edges, const std::string& what);
-  void split_same_level();     // up and down CSRs from adj's slots
+  // adj's rows from the entries read_edges placed, with up and down.
+  void build_rows(const std::vector<std::uint64_t>& keys);
   void compute_fingerprint();  // fingerprint_ of content()
   // The content key: everything the matcher reads, in a canonical order.
   std::vector<std::uint64_t> content() const;

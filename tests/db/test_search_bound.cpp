@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -18,6 +20,7 @@
 #include "match/bound.h"
 #include "match/match.h"
 #include "match/mrg_builder.h"
+#include "match/packed.h"
 #include "match/prepared.h"
 
 namespace topomatch {
@@ -299,6 +302,132 @@ TEST(RunningBound, NeverBelowSimOnGeneratedPairs) {
       expect_running_bound(mrgs[i], mrgs[j], variants, scratch, "s" + std::to_string(i) + " vs s" + std::to_string(j),
                            stops);
   EXPECT_GT(stops, 100u);
+}
+
+// Per (level, range) cell of `g`'s nodes: count and a, l, bins summed in node
+// order from 0.0, as RunningBound::reset added them node by node.
+struct CellSums {
+  std::vector<std::uint32_t> keys, counts;
+  std::vector<double> sums;
+};
+
+CellSums cell_sums_from_nodes(const PreparedMrg& g) {
+  const std::uint32_t cells = (1u << g.rnum()) - 1, stride = 2 + g.bin_count();
+  std::vector<std::uint32_t> count(cells, 0);
+  std::vector<double> sum(std::size_t{cells} * stride, 0.0);
+  for (std::uint32_t i = 0; i < g.node_count(); ++i) {
+    const std::uint32_t key = (1u << g.level(i)) - 1 + g.range(i);
+    double* s = sum.data() + std::size_t{key} * stride;
+    s[0] += g.attr(i).a;
+    s[1] += g.attr(i).l;
+    for (std::uint32_t b = 0; b < g.bin_count(); ++b) s[2 + b] += g.bins(i)[b];
+    ++count[key];
+  }
+  CellSums out;
+  for (std::uint32_t key = 0; key < cells; ++key) {
+    if (count[key] == 0) continue;
+    out.keys.push_back(key);
+    out.counts.push_back(count[key]);
+    for (std::uint32_t c = 0; c < stride; ++c) out.sums.push_back(sum[std::size_t{key} * stride + c]);
+  }
+  return out;
+}
+
+void expect_cell_sums(const PreparedMrg& g, const CellSums& want, const std::string& label) {
+  ASSERT_EQ(std::vector<std::uint32_t>(g.cell_keys().begin(), g.cell_keys().end()), want.keys) << label;
+  ASSERT_EQ(std::vector<std::uint32_t>(g.cell_counts().begin(), g.cell_counts().end()), want.counts) << label;
+  ASSERT_EQ(g.cell_sums().size(), want.sums.size()) << label;
+  for (std::size_t k = 0; k < want.sums.size(); ++k)
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(g.cell_sums()[k]), std::bit_cast<std::uint64_t>(want.sums[k]))
+        << label << ", value " << k;
+}
+
+// `pairs[p]` with area bins for two of every three p (2-7 of them).
+std::pair<Mrg, Mrg> maybe_with_bins(const std::pair<Mrg, Mrg>& pair, std::size_t p) {
+  if (p % 3 == 0) return pair;
+  const std::uint32_t bins = 2 + static_cast<std::uint32_t>(p % 6);
+  return {with_bins(pair.first, bins, p, p + 7, 0.0), with_bins(pair.second, bins, p, p + 9, 0.5)};
+}
+
+// The pools' sums that the views keep (and RunningBound::reset copies) are
+// the node-by-node sums bit for bit, for views built from an Mrg, unpacked
+// from packed bytes, and reused from MRG to MRG.
+TEST(RunningBound, PoolSumsKeptByTheViewAreTheNodeSums) {
+  const auto pairs = random_pairs(300);
+  PreparedMrg buffer;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [r, s] = maybe_with_bins(pairs[p], p);
+    for (const Mrg* m : {&r, &s}) {
+      const PreparedMrg direct(*m);
+      const CellSums want = cell_sums_from_nodes(direct);
+      expect_cell_sums(direct, want, "pair " + std::to_string(p));
+      PackedMrg::pack(*m).prepare(buffer);
+      expect_cell_sums(buffer, want, "unpacked, pair " + std::to_string(p));
+    }
+  }
+}
+
+// Views unpacked from bytes into a reused buffer, matched with a scratch used
+// for MRGs of other sizes in between, stop where the views built from the
+// MRGs with a fresh scratch stop, with the same value and lowest running
+// bound bit for bit (the search's path against the plain one).
+TEST(RunningBound, UnpackedViewsAndReusedScratchStopAsFreshOnes) {
+  const std::vector<MatchOptions> variants = option_variants();
+  const auto pairs = random_pairs(200);
+  MatchScratch reused;
+  PreparedMrg buffer_r, buffer_s;
+  std::size_t stops = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [r, s] = maybe_with_bins(pairs[p], p);
+    const PreparedMrg pr(r), ps(s);
+    PackedMrg::pack(r).prepare(buffer_r);
+    PackedMrg::pack(s).prepare(buffer_s);
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      MatchScratch fresh;
+      const double sim = similarity(pr, ps, variants[v], fresh);
+      for (double above : {-1e-12, 1e-3, 0.05, 0.3}) {
+        bool stopped_fresh = false, stopped_reused = false;
+        double lowest_fresh = 0, lowest_reused = 0;
+        MatchScratch once;
+        const double want = similarity_bounded(pr, ps, variants[v], once, sim + above, &stopped_fresh, &lowest_fresh);
+        const double got =
+            similarity_bounded(buffer_r, buffer_s, variants[v], reused, sim + above, &stopped_reused, &lowest_reused);
+        const std::string label = "pair " + std::to_string(p) + ", variant " + std::to_string(v);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << label;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(lowest_reused), std::bit_cast<std::uint64_t>(lowest_fresh)) << label;
+        ASSERT_EQ(stopped_reused, stopped_fresh) << label;
+        stops += stopped_fresh;
+      }
+    }
+  }
+  EXPECT_GT(stops, 500u);  // the stopping path is exercised
+}
+
+// Repeated R-edges (same-level and cross-level) give the same view as the
+// MRG without the repeats: rows in increasing id without repeats, the same
+// slots, up and down lists.
+TEST(Prepared, RepeatedREdgesGiveTheSameView) {
+  const auto pairs = random_pairs(100);
+  std::size_t repeated = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const Mrg& m = pairs[p].second;
+    Mrg twice = m;
+    for (std::size_t k = 0; k < m.edges.size(); k += 2) twice.edges.push_back(m.edges[k]);
+    for (std::size_t k = 0; k < m.cross_edges.size(); k += 3) twice.cross_edges.push_back(m.cross_edges[k]);
+    repeated += twice.edges.size() + twice.cross_edges.size() - m.edges.size() - m.cross_edges.size();
+    const PreparedMrg want(m), got(twice);
+    ASSERT_EQ(PreparedMrg::compare(want, got), 0) << p;
+    for (std::uint32_t i = 0; i < want.node_count(); ++i) {
+      const auto same = [](auto x, auto y) { return std::equal(x.begin(), x.end(), y.begin(), y.end()); };
+      ASSERT_TRUE(same(want.adj(i), got.adj(i))) << p << ", node " << i;
+      ASSERT_TRUE(same(want.adj_slots(i), got.adj_slots(i))) << p << ", node " << i;
+      ASSERT_TRUE(same(want.up(i), got.up(i))) << p << ", node " << i;
+      ASSERT_TRUE(same(want.down(i), got.down(i))) << p << ", node " << i;
+      ASSERT_TRUE(std::is_sorted(got.adj(i).begin(), got.adj(i).end())) << p << ", node " << i;
+      ASSERT_EQ(std::adjacent_find(got.adj(i).begin(), got.adj(i).end()), got.adj(i).end()) << p << ", node " << i;
+    }
+  }
+  EXPECT_GT(repeated, 100u);
 }
 
 }  // namespace
