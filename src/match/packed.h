@@ -55,8 +55,10 @@ public:
   /// PreparedMrg(unpack()): the same matcher view as PreparedMrg of the
   /// packed MRG. Same throws.
   PreparedMrg prepare(const std::string& what = "MRG") const;
-  /// The same into `out`, reusing its buffers (PreparedMrg::assign): what a
-  /// search does for each candidate it compares. Same throws.
+  /// The same into `out`, reusing its buffers: what a search does for each
+  /// candidate it compares. Reads the bytes straight into the view (no Mrg in
+  /// between), with the same values and checks as PreparedMrg::assign of
+  /// unpack(). Same throws.
   void prepare(PreparedMrg& out, const std::string& what = "MRG") const;
 
 private:
