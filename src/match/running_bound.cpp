@@ -71,13 +71,22 @@ std::uint32_t RunningBound::bucket_of(std::uint32_t t, std::uint32_t i) const {
   return w == k_pool ? cell_key(mrg_[t]->level(i), mrg_[t]->range(i)) : w;
 }
 
-const double* RunningBound::amounts_of(std::uint32_t t, std::uint32_t i) {
-  const PreparedMrg& g = *mrg_[t];
-  if (node_.size() < nc_) node_.resize(nc_);
-  node_[0] = g.attr(i).a;
-  node_[1] = g.attr(i).l;
-  if (bins_ > 0) std::copy_n(g.bins(i).data(), bins_, node_.data() + 2);
-  return node_.data();
+// Node i's components: a, l, then its area bins, read where the view keeps
+// them (a copy into a buffer, stored as doubles and read back as pairs,
+// stalled each load on the store).
+struct NodeAmounts {
+  double a, l;
+  const double* bins;
+  double operator[](std::uint32_t c) const { return c == 0 ? a : c == 1 ? l : bins[c - 2]; }
+};
+
+NodeAmounts amounts_of(const PreparedMrg& g, std::uint32_t i) { return {g.attr(i).a, g.attr(i).l, g.bins(i).data()}; }
+
+// to[c] += f * x[c] over the nc components, a and l first, then the bins.
+void add_scaled(double* to, const NodeAmounts& x, double f, std::uint32_t nc) {
+  to[0] += f * x.a;
+  to[1] += f * x.l;
+  for (std::uint32_t c = 2; c < nc; ++c) to[c] += f * x.bins[c - 2];
 }
 
 void RunningBound::ensure_bucket(std::uint32_t bucket, std::uint32_t level) {
@@ -102,7 +111,7 @@ double RunningBound::contribution(std::uint32_t bucket) const {
 // Adds (sign 1) or takes out (sign -1) node i of side t to or from `bucket`,
 // keeping open_ (without the drift credit) or the totals T (with it) exact.
 void RunningBound::move(std::uint32_t t, std::uint32_t bucket, std::uint32_t i, double sign) {
-  const double* x = amounts_of(t, i);
+  const NodeAmounts x = amounts_of(*mrg_[t], i);
   double* mine = amount_[t].data() + std::size_t{bucket} * nc_;
   if (!drift_) {
     const double* theirs = amount_[1 - t].data() + std::size_t{bucket} * nc_;
@@ -118,8 +127,7 @@ void RunningBound::move(std::uint32_t t, std::uint32_t bucket, std::uint32_t i, 
   }
   const std::uint32_t level = bucket_level_[bucket];
   double* own_total = total_[t].data() + std::size_t{level} * nc_;
-  if (count_[1 - t][bucket] > 0)  // this node counts in T_t
-    for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += sign * x[c];
+  if (count_[1 - t][bucket] > 0) add_scaled(own_total, x, sign, nc_);  // this node counts in T_t
   std::uint32_t& n = count_[t][bucket];
   const bool had = n > 0;
   n += sign > 0 ? 1u : -1u;
@@ -129,7 +137,7 @@ void RunningBound::move(std::uint32_t t, std::uint32_t bucket, std::uint32_t i, 
     const double f = n > 0 ? 1.0 : -1.0;
     for (std::uint32_t c = 0; c < nc_; ++c) other_total[c] += f * theirs[c];
   }
-  for (std::uint32_t c = 0; c < nc_; ++c) mine[c] += sign * x[c];
+  add_scaled(mine, x, sign, nc_);
   dirty_[level] = 1;
 }
 
@@ -144,9 +152,11 @@ void RunningBound::enter(std::uint32_t t, std::uint32_t i, std::uint32_t anchor)
 
 void RunningBound::matched(std::uint32_t t, std::uint32_t i) {
   if (drift_) {  // it counts in T_t for good
-    const double* x = amounts_of(t, i);
+    const NodeAmounts x = amounts_of(*mrg_[t], i);
     double* own_total = total_[t].data() + std::size_t{mrg_[t]->level(i)} * nc_;
-    for (std::uint32_t c = 0; c < nc_; ++c) own_total[c] += x[c];
+    own_total[0] += x.a;
+    own_total[1] += x.l;
+    for (std::uint32_t c = 2; c < nc_; ++c) own_total[c] += x.bins[c - 2];
   }
   move(t, bucket_of(t, i), i, -1);
   where_[t][i] = k_out;

@@ -75,7 +75,6 @@ private:
   void move(std::uint32_t t, std::uint32_t bucket, std::uint32_t i, double sign);
   void ensure_bucket(std::uint32_t bucket, std::uint32_t level);
   double contribution(std::uint32_t bucket) const;
-  const double* amounts_of(std::uint32_t t, std::uint32_t i);
   std::uint32_t bucket_of(std::uint32_t t, std::uint32_t i) const;
 
   const PreparedMrg* mrg_[2] = {nullptr, nullptr};
@@ -86,7 +85,6 @@ private:
   std::vector<std::uint32_t> count_[2];      // nodes per bucket
   std::vector<std::uint32_t> bucket_level_;  // per bucket
   std::vector<std::uint32_t> where_[2];      // per node: its bucket (or none once out)
-  std::vector<double> node_;                 // one node's components
   std::vector<std::uint32_t> walk_;
   double open_ = 0;  // without the drift credit: sum of the buckets' contributions
   // With it: per side, level and component the total T_t; per level its
