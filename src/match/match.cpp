@@ -39,6 +39,49 @@ bool selected_after(const HeapEntry& x, const HeapEntry& y) {
   return x.id > y.id;
 }
 
+// NLIST in selection order: a 4-ary heap whose first entry is selected first
+// (selected_after). Shallower than a binary heap: fewer comparisons and moves
+// of 32-byte entries per selection. Entries that compare equal are the same
+// node pushed again, so the order of selections is that of any priority queue.
+class SelectionHeap {
+public:
+  void clear() { v_.clear(); }
+  bool empty() const { return v_.empty(); }
+  void push(const HeapEntry& e) {
+    std::size_t i = v_.size();
+    v_.push_back(e);
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 4;
+      if (!selected_after(v_[parent], e)) break;
+      v_[i] = v_[parent];
+      i = parent;
+    }
+    v_[i] = e;
+  }
+  // Precondition: !empty().
+  HeapEntry pop() {
+    const HeapEntry first = v_[0];
+    const HeapEntry last = v_.back();
+    v_.pop_back();
+    const std::size_t n = v_.size();
+    if (n == 0) return first;
+    std::size_t i = 0;
+    for (std::size_t child = 1; child < n; child = 4 * i + 1) {
+      std::size_t next = child;
+      for (std::size_t j = child + 1; j < std::min(child + 4, n); ++j)
+        if (selected_after(v_[next], v_[j])) next = j;
+      if (!selected_after(last, v_[next])) break;
+      v_[i] = v_[next];
+      i = next;
+    }
+    v_[i] = last;
+    return first;
+  }
+
+private:
+  std::vector<HeapEntry> v_;
+};
+
 using AdjSums = std::array<Attribute, adj_slot_count>;
 
 }  // namespace
@@ -83,7 +126,7 @@ struct MatchScratch::Impl {
   };
   Side side[2];
   std::vector<std::uint32_t> pool_label, pool_next;
-  std::vector<HeapEntry> heap;
+  SelectionHeap heap;
   std::vector<std::uint32_t> queue, walk;
   // MPAIR: pair k holds side-0 nodes pair_nodes[pair_off[k] .. pair_mid[k])
   // and side-1 nodes pair_nodes[pair_mid[k] .. pair_off[k + 1]).
@@ -173,9 +216,7 @@ public:
     double total = 0;
     if (bounded_ && below_threshold(total)) return bound_value_;
     while (!scratch_.heap.empty()) {
-      std::pop_heap(scratch_.heap.begin(), scratch_.heap.end(), selected_after);
-      const HeapEntry e = scratch_.heap.back();
-      scratch_.heap.pop_back();
+      const HeapEntry e = scratch_.heap.pop();
       if (scratch_.side[e.side].state[e.id] != k_in_nlist) continue;  // lazy deletion
       ++stats_.selections;
       const double sim = select(e.side, e.id, pairs);
@@ -205,8 +246,7 @@ private:
     const PreparedMrg& g = *mrg_[t];
     scratch_.side[t].state[i] = k_in_nlist;
     scratch_.side[t].anchor[i] = anchor;
-    scratch_.heap.push_back({self_sim(g.attr(i)), g.attr(i).a, g.level(i), g.range(i), t, i});
-    std::push_heap(scratch_.heap.begin(), scratch_.heap.end(), selected_after);
+    scratch_.heap.push({self_sim(g.attr(i)), g.attr(i).a, g.level(i), g.range(i), t, i});
     if (bounded_) scratch_.bound.enter(t, i, anchor);
   }
 

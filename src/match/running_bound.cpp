@@ -71,6 +71,8 @@ std::uint32_t RunningBound::bucket_of(std::uint32_t t, std::uint32_t i) const {
   return w == k_pool ? cell_key(mrg_[t]->level(i), mrg_[t]->range(i)) : w;
 }
 
+namespace {
+
 // Node i's components: a, l, then its area bins, read where the view keeps
 // them (a copy into a buffer, stored as doubles and read back as pairs,
 // stalled each load on the store).
@@ -88,6 +90,8 @@ void add_scaled(double* to, const NodeAmounts& x, double f, std::uint32_t nc) {
   to[1] += f * x.l;
   for (std::uint32_t c = 2; c < nc; ++c) to[c] += f * x.bins[c - 2];
 }
+
+}  // namespace
 
 void RunningBound::ensure_bucket(std::uint32_t bucket, std::uint32_t level) {
   if (bucket >= bucket_level_.size()) {
