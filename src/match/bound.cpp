@@ -718,30 +718,21 @@ double QueryBound::drift(const CompactRangeSums& s) const {
 void QueryBound::decode_entry(const CompactRangeSums& s, bool key_major, std::uint32_t nc, std::uint32_t stride,
                               std::vector<double>& entry) const {
   const auto n = static_cast<std::uint32_t>(s.cell_count());
-  if (!key_major) {
-    entry.assign(std::size_t{nc} * keys_, 0.0);
-    for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
-      const double step = s.step(level);
-      for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
-        const std::uint16_t* v = s.raw(c);
-        for (std::uint32_t k = 0; k < nc; ++k) entry[c + std::size_t{k} * keys_] = double(v[k]) * step;
-      }
-    }
-    return;
-  }
-  // Every value below n cells is written (the padding too), the rest zeroed.
-  entry.resize(std::size_t{stride} * keys_);
+  const std::size_t by_key = key_major ? stride : 1, by_comp = key_major ? 1 : keys_;
+  // Key-major: every value below n cells is written (the padding too), the
+  // rest zeroed after; component-major: zeroed first.
+  if (key_major) entry.resize(std::size_t{stride} * keys_);
+  else entry.assign(std::size_t{nc} * keys_, 0.0);
   double* out = entry.data();
   for (std::uint32_t level = 0, first = 0; first < n; first += 1u << level, ++level) {
     const double step = s.step(level);
     for (std::uint32_t c = first; c < std::min(n, first + (1u << level)); ++c) {
       const std::uint16_t* v = s.raw(c);
-      double* e = out + std::size_t{c} * stride;
-      for (std::uint32_t k = 0; k < nc; ++k) e[k] = double(v[k]) * step;
-      if (nc < stride) e[nc] = 0.0;
+      for (std::uint32_t k = 0; k < nc; ++k) out[c * by_key + k * by_comp] = double(v[k]) * step;
+      if (key_major && nc < stride) out[c * by_key + nc] = 0.0;
     }
   }
-  std::fill(out + std::size_t{n} * stride, out + std::size_t{keys_} * stride, 0.0);
+  if (key_major) std::fill(out + std::size_t{n} * stride, out + std::size_t{keys_} * stride, 0.0);
 }
 
 // drift_bound on the decoded entry (R the query): per level and term the
